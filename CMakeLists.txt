@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(flexmem VERSION 0.1.0 LANGUAGES C CXX)  # C: CMake's FindHDF5 needs it
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FLEXMEM_WERROR "Treat warnings as errors (CI)" OFF)
+option(FLEXMEM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+option(FLEXMEM_TESTS "Build the Catch2 test suite" ON)
+
+include(cmake/Dependencies.cmake)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(FLEXMEM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(FLEXMEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One library per layer; dependencies point one way: apps -> coupling -> {dem, fem} -> meshes.
+add_subdirectory(meshes)
+add_subdirectory(dem)
+add_subdirectory(fem)
+add_subdirectory(coupling)
+add_subdirectory(apps)
+if(FLEXMEM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

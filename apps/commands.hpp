@@ -1,0 +1,11 @@
+#pragma once
+// Each subcommand lives in its own apps/command_<name>.cpp and registers itself here.
+// A command's callback parses nothing itself: it calls library code and throws
+// flexmem::Error on failure (main maps that to exit code 1).
+#include <CLI/CLI.hpp>
+
+namespace flexmem::apps {
+
+void add_mesh_command(CLI::App& app);
+
+}  // namespace flexmem::apps

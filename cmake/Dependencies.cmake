@@ -1,0 +1,53 @@
+# Every dependency comes from a Debian 12 package; a missing one names its package.
+
+macro(flexmem_require found what package)
+  if(NOT ${found})
+    message(FATAL_ERROR "flexmem: ${what} not found. Install it with: apt-get install -y ${package}")
+  endif()
+endmacro()
+
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+flexmem_require(Eigen3_FOUND "Eigen 3.4" libeigen3-dev)
+
+find_package(OpenMP QUIET COMPONENTS CXX)
+flexmem_require(OpenMP_CXX_FOUND "OpenMP (C++)" "libgomp1 (comes with g++)")
+
+find_package(HDF5 QUIET COMPONENTS C CXX)
+flexmem_require(HDF5_FOUND "HDF5 (C and C++ APIs)" libhdf5-dev)
+
+find_package(tomlplusplus 3 QUIET)
+flexmem_require(tomlplusplus_FOUND "toml++ 3" libtomlplusplus-dev)
+
+find_package(CLI11 2 QUIET)
+flexmem_require(CLI11_FOUND "CLI11 2" libcli11-dev)
+
+# CHOLMOD has no CMake config in Debian 12: find header and libraries by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATHS /usr/include/suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig)
+if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND SUITESPARSE_CONFIG_LIBRARY)
+  set(CHOLMOD_FOUND TRUE)
+endif()
+flexmem_require(CHOLMOD_FOUND "SuiteSparse CHOLMOD" libsuitesparse-dev)
+add_library(flexmem_cholmod INTERFACE)
+target_include_directories(flexmem_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(flexmem_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+
+# gmsh 4.8 ships no CMake config either.
+find_path(GMSH_INCLUDE_DIR gmsh.h)
+find_library(GMSH_LIBRARY gmsh)
+if(GMSH_INCLUDE_DIR AND GMSH_LIBRARY)
+  set(GMSH_FOUND TRUE)
+endif()
+flexmem_require(GMSH_FOUND "gmsh C++ API" libgmsh-dev)
+add_library(flexmem_gmsh INTERFACE)
+target_include_directories(flexmem_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(flexmem_gmsh INTERFACE ${GMSH_LIBRARY})
+
+if(FLEXMEM_TESTS)
+  find_path(CATCH2_INCLUDE_DIR catch2/catch.hpp)
+  if(CATCH2_INCLUDE_DIR)
+    set(CATCH2_FOUND TRUE)
+  endif()
+  flexmem_require(CATCH2_FOUND "Catch2 v2 (catch2/catch.hpp)" catch2)
+endif()

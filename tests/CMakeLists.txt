@@ -1,0 +1,33 @@
+# Catch2 v2: one executable per layer, one CTest entry per test case.
+add_library(flexmem_catch_main OBJECT catch_main.cpp)
+target_include_directories(flexmem_catch_main SYSTEM PUBLIC ${CATCH2_INCLUDE_DIR})
+
+find_package(Catch2 2 QUIET)
+if(Catch2_FOUND)
+  include(Catch)
+  set(CATCH_CMAKE TRUE)
+endif()
+
+function(flexmem_test_folder folder library)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${folder} ${sources} $<TARGET_OBJECTS:flexmem_catch_main>)
+  target_include_directories(test_${folder} SYSTEM PRIVATE ${CATCH2_INCLUDE_DIR})
+  target_link_libraries(test_${folder} PRIVATE ${library})
+  target_compile_definitions(test_${folder} PRIVATE
+    FLEXMEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXMEM_BINARY="$<TARGET_FILE:flexmem>")
+  add_dependencies(test_${folder} flexmem)
+  if(CATCH_CMAKE)
+    catch_discover_tests(test_${folder} TEST_PREFIX "${folder}: ")
+  else()
+    add_test(NAME ${folder} COMMAND test_${folder})
+  endif()
+endfunction()
+
+flexmem_test_folder(meshes flexmem_meshes)
+flexmem_test_folder(dem flexmem_dem)
+flexmem_test_folder(fem flexmem_fem)
+flexmem_test_folder(coupling flexmem_coupling)
+flexmem_test_folder(apps flexmem_coupling)
