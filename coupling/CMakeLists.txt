@@ -1,6 +1,3 @@
 # Experiments, case files, output (HDF5/XDMF/CSV), DEM-FEM contact.
-file(GLOB FLEXMEM_COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(flexmem_coupling ${FLEXMEM_COUPLING_SOURCES})
-target_include_directories(flexmem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+flexmem_layer_library(flexmem_coupling flexmem_dem flexmem_fem ${HDF5_LIBRARIES} tomlplusplus::tomlplusplus)
 target_include_directories(flexmem_coupling SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(flexmem_coupling PUBLIC flexmem_dem flexmem_fem ${HDF5_LIBRARIES} tomlplusplus::tomlplusplus)

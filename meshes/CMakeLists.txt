@@ -1,6 +1,9 @@
 # Base layer: surface mesh type, cylinder generators, gmsh .msh I/O.
-file(GLOB FLEXMEM_MESHES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(flexmem_meshes ${FLEXMEM_MESHES_SOURCES})
-target_include_directories(flexmem_meshes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flexmem_meshes PUBLIC Eigen3::Eigen PRIVATE flexmem_gmsh)
-target_compile_definitions(flexmem_meshes PRIVATE FLEXMEM_MESHES_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+flexmem_layer_library(flexmem_meshes Eigen3::Eigen)
+target_link_libraries(flexmem_meshes PRIVATE flexmem_gmsh)
+
+# The .geo source is embedded so the binary needs no data files at run time.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/cylinder.geo FLEXMEM_CYLINDER_GEO)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cylinder.geo)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cylinder_geo.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/cylinder_geo.cpp @ONLY)
+target_sources(flexmem_meshes PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/cylinder_geo.cpp)

@@ -2,6 +2,7 @@
 // A triangulated surface: the one mesh both membrane models are built on
 // (nodes = ball centres, edges = bonds, triangles = elements).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <map>
 #include <string>

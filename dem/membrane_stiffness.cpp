@@ -1,0 +1,89 @@
+#include "dem/membrane_stiffness.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "meshes/error.hpp"
+
+namespace flexmem::dem {
+namespace {
+
+void require_positive(const char* name, double value, const char* unit) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    std::ostringstream msg;
+    msg << name << " = " << value << " " << unit << " is invalid: it must be a finite number > 0";
+    throw Error(msg.str());
+  }
+}
+
+// Voigt rows of a bond: du_n / L = a . eps and du_s / L = b . eps (tangent s = n rotated by +90 deg).
+Eigen::Vector3d normal_row(const Eigen::Vector2d& n) { return {n.x() * n.x(), n.y() * n.y(), n.x() * n.y()}; }
+Eigen::Vector3d shear_row(const Eigen::Vector2d& n) {
+  const Eigen::Vector2d s(-n.y(), n.x());
+  return {s.x() * n.x(), s.y() * n.y(), 0.5 * (s.x() * n.y() + s.y() * n.x())};
+}
+
+}  // namespace
+
+void validate_continuum_membrane(double E, double nu, double t) {
+  require_positive("youngs", E, "Pa");
+  require_positive("thickness", t, "m");
+  if (!std::isfinite(nu) || nu <= -1.0 || nu > 0.5) {
+    std::ostringstream msg;
+    msg << "poisson = " << nu << " is outside (-1, 0.5] for the continuum (FEM) membrane";
+    throw Error(msg.str());
+  }
+}
+
+void validate_ball_membrane(double E, double nu, double t) {
+  require_positive("youngs", E, "Pa");
+  require_positive("thickness", t, "m");
+  if (!std::isfinite(nu) || nu <= -1.0 || nu > 1.0 / 3.0) {
+    std::ostringstream msg;
+    msg << "poisson = " << nu
+        << " is outside (-1, 1/3] for the ball membrane (Ks < 0 above 1/3: a lattice of normal and shear"
+           " springs cannot represent it); use --model fem (accepts up to 0.5)";
+    throw Error(msg.str());
+  }
+}
+
+double normal_stiffness(double E, double nu, double t) {
+  validate_ball_membrane(E, nu, t);
+  return E * t / (std::sqrt(3.0) * (1.0 - nu));  // Eq. 25
+}
+
+double shear_stiffness(double E, double nu, double t) {
+  validate_ball_membrane(E, nu, t);
+  return E * t * (1.0 - 3.0 * nu) / (std::sqrt(3.0) * (1.0 - nu * nu));  // Eq. 25
+}
+
+PlaneElasticity plane_stress_elasticity(double E, double nu) {
+  const double f = E / (1.0 - nu * nu);
+  PlaneElasticity C;  // Eq. 22, (2,2) entry corrected per ERRATA
+  C << f, f * nu, 0.0, f * nu, f, 0.0, 0.0, 0.0, f * (1.0 - nu) / 2.0;
+  return C;
+}
+
+PlaneElasticity lattice_elasticity(double kn, double ks, double t, double L, double orientation) {
+  require_positive("thickness", t, "m");
+  require_positive("bond-length", L, "m");
+  const double cell_volume = std::sqrt(3.0) / 2.0 * L * L * t;  // Eq. 13 with L = 2r
+  PlaneElasticity C = PlaneElasticity::Zero();
+  for (int c = 0; c < 6; ++c) {
+    const double phi = orientation + c * M_PI / 3.0;
+    const Eigen::Vector2d n(std::cos(phi), std::sin(phi));
+    const Eigen::Vector3d a = normal_row(n), b = shear_row(n);
+    // Eq. 16: d^2 U^c / d eps^2 with U^c = L^2/4 (Kn (a.eps)^2 + Ks (b.eps)^2) (Eq. 11).
+    C += (L * L / 2.0) * (kn * a * a.transpose() + ks * b * b.transpose());
+  }
+  return C / cell_volume;
+}
+
+double bond_energy_uniform_strain(double kn, double ks, const Eigen::Vector2d& bond, const Eigen::Vector3d& strain) {
+  const double L = bond.norm();
+  const Eigen::Vector2d n = bond / L;
+  const double dn = L * normal_row(n).dot(strain), ds = L * shear_row(n).dot(strain);
+  return 0.5 * (kn * dn * dn + ks * ds * ds);  // Eq. 3, one bond
+}
+
+}  // namespace flexmem::dem

@@ -1,0 +1,158 @@
+#pragma once
+// DemSystem: owns particles, materials, contact table, bonds, walls and contact history,
+// and advances them with velocity Verlet (translation and rotation).
+//
+// One step(dt):
+//   1. v += dt/2 F/m, w += dt/2 T/I (free dofs), fixed dofs take their prescribed velocity;
+//      x += dt v; walls move (prescribed velocity or servo speed of the previous step)
+//   2. neighbour list rebuilt if some particle moved more than skin/2 since the last build
+//   3. F, T = contacts + bonds + walls + gravity + external_force/torque, then the force hook
+//   4. local damping; v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
+// Forces are reduced in a fixed order: the same case gives bitwise identical trajectories
+// for any thread count. Throws flexmem::Error on a non-finite position/velocity (naming the
+// particle and the step; the state is left as computed) and on dt above the critical estimate.
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "dem/checkpoint.hpp"
+#include "dem/contact_bond.hpp"
+#include "dem/contact_linear.hpp"
+#include "dem/energy.hpp"
+#include "dem/material.hpp"
+#include "dem/neighbour_grid.hpp"
+#include "dem/particles.hpp"
+#include "dem/time_step.hpp"
+#include "dem/walls.hpp"
+
+namespace flexmem::dem {
+
+// A touching particle-particle contact, for measurements (fabric Eq. 32, force PDFs).
+struct ContactView {
+  int i = 0, j = 0;              // i < j
+  Eigen::Vector3d normal;        // unit, from j to i
+  Eigen::Vector3d branch;        // m, x_i - x_j
+  double overlap = 0.0;          // m
+  double normal_force = 0.0;     // N, elastic + viscous, compression > 0 (at the last force evaluation state)
+  Eigen::Vector3d shear_force;   // N, on i
+};
+
+// A bond's current forces, for measurements.
+struct BondView {
+  int bond = 0, i = 0, j = 0;
+  double length = 0.0;           // m
+  double normal_force = 0.0;     // N, tension > 0 (elastic part)
+  Eigen::Vector3d shear_force;   // N, on i (elastic part)
+  bool broken = false;
+};
+
+class DemSystem {
+ public:
+  // Called every step after contact, bond, wall, gravity and external forces, before
+  // damping and the velocity update; may add to p.force / p.torque (e.g. Eq. 27 pressure).
+  using ForceHook = std::function<void(Particles& p, double time)>;
+
+  explicit DemSystem(const DemConfig& config = {});
+  explicit DemSystem(const DemState& state);
+
+  // ---- set-up (any of these invalidates the neighbour list; history is kept)
+  int add_material(const Material& m);                  // validated; returns its id
+  void set_contact(int material_a, int material_b, const LinearContactParams& p);  // validated, symmetric
+  // Solid sphere of the material's density (scaled): m = 4/3 pi r^3 rho s, I = 0.4 m r^2.
+  int add_particle(const Vec3& position, double radius, int material,
+                   const Vec3& velocity = Vec3::Zero(), const Vec3& angular_velocity = Vec3::Zero());
+  int add_bond_params(const BondParams& p);             // validated; returns its id
+  // One bond per edge, rest length = current distance; bonded pairs get no contact.
+  void add_bonds(std::span<const std::array<int, 2>> edges, int bond_params);
+  int add_plane_wall(const PlaneWall& w);               // validated; returns plane id
+  int add_cylinder_wall(const CylinderWall& w);         // validated; returns cylinder id
+  void set_force_hook(ForceHook hook) { hook_ = std::move(hook); }
+  // Call after moving particles or changing radii/masses/materials through particles().
+  void invalidate_neighbours() { list_valid_ = false; }
+
+  // ---- access
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  PlaneWall& plane_wall(int k) { return planes_.at(k); }
+  CylinderWall& cylinder_wall(int k) { return cylinders_.at(k); }
+  int plane_wall_count() const { return static_cast<int>(planes_.size()); }
+  int cylinder_wall_count() const { return static_cast<int>(cylinders_.size()); }
+  const std::vector<Bond>& bonds() const { return bonds_; }
+  const Material& material(int k) const { return materials_.at(k); }
+  const DemConfig& config() const { return config_; }
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  int threads() const;
+
+  // ---- time stepping
+  // Critical time step estimate (time_step.hpp) over bonds and all pairs and wall
+  // contacts within the skin; +inf when nothing can touch. Builds the list if needed.
+  double critical_time_step();
+  void step(double dt);
+  void run(std::int64_t steps, double dt);
+  // Evaluate F, T at the current state without advancing or updating shear history.
+  void compute_forces();
+
+  // ---- measurements (of the state after the last step)
+  WallLoad plane_wall_load(int k) const { return plane_loads_.at(k); }
+  WallLoad cylinder_wall_load(int k) const { return cylinder_loads_.at(k); }
+  std::vector<ContactView> contacts() const;             // touching particle-particle pairs
+  int pair_contact_count() const;                        // touching pairs, walls excluded
+  int wall_contact_count() const;
+  std::vector<BondView> bond_views() const;
+  EnergyBook energy() const;                             // stored parts evaluated now
+  double kinetic_energy() const;                         // translation + rotation, J
+  Eigen::Vector3d linear_momentum() const;
+  Eigen::Vector3d angular_momentum() const;              // about the origin
+  int neighbour_builds() const { return builds_; }
+  int neighbour_pairs() const { return list_.pairs(); }
+
+  // ---- checkpoint
+  DemState get_state() const;
+  void put_state(const DemState& s);
+
+ private:
+  struct Impl;
+  void build_list();
+  void ensure_ready(double dt);
+  void evaluate_forces(double dt, bool update_shear);
+  void resolve_pair_coeffs();
+  const LinearContactParams& contact_params(int a, int b) const;
+
+  DemConfig config_;
+  Particles p_;
+  std::vector<Material> materials_;
+  int table_size_ = 0;
+  std::vector<LinearContactParams> table_;
+  std::vector<unsigned char> table_set_;
+  std::vector<BondParams> bond_params_;
+  std::vector<Bond> bonds_;
+  PairExclusions exclusions_;
+  std::vector<PlaneWall> planes_;
+  std::vector<CylinderWall> cylinders_;
+  std::vector<WallLoad> plane_loads_, cylinder_loads_;
+  ForceHook hook_;
+
+  // neighbour list and per-entry data
+  NeighbourList list_;
+  std::vector<int> incoming_start_, incoming_pair_;  // pairs where a particle is the partner j
+  std::vector<LinearContactCoeffs> coeffs_;
+  std::vector<Vec3> shear_;                  // per list entry
+  std::vector<Vec3> pair_force_, pair_arm_;  // per list entry (parallel reduction)
+  std::vector<Vec3> reference_;              // positions at the last build
+  double skin_ = 0.0;
+  bool list_valid_ = false;
+  int builds_ = 0;
+
+  // wall contact history: per wall, dense per particle; touch bits per particle
+  std::vector<std::vector<Vec3>> wall_shear_;
+  std::vector<std::uint32_t> wall_touch_;
+
+  double time_ = 0.0;
+  std::int64_t step_ = 0;
+  bool forces_current_ = false;
+  EnergyBook acc_;
+  double dt_checked_ = 0.0;
+};
+
+}  // namespace flexmem::dem
