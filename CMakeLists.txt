@@ -23,6 +23,7 @@ if(FLEXMEM_WERROR)
 endif()
 if(FLEXMEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-Wno-maybe-uninitialized)  # GCC 12 false positives in libstdc++ under instrumentation
   add_link_options(-fsanitize=address,undefined)
 endif()
 
