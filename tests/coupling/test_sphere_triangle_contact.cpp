@@ -134,3 +134,29 @@ TEST_CASE("sphere-triangle: node reactions conserve force and moment exactly", "
   const Vector3d moment = a.cross(f[0]) + b.cross(f[1]) + c.cross(f[2]) + point.cross(force);
   CHECK(moment.norm() < 1e-14);
 }
+
+#include "coupling/triangle_bins.hpp"
+#include "meshes/hex_cylinder.hpp"
+
+TEST_CASE("triangle bins: candidates include every triangle within reach", "[coupling][contact]") {
+  flexmem::meshes::CylinderSpec spec;
+  spec.ratio = 10.0;
+  spec.height = 0.03;
+  const auto hex = flexmem::meshes::make_hex_cylinder(spec);
+  const double radius = 3.5e-3;
+  const TriangleBins bins(hex.mesh.nodes, hex.mesh.triangles, 4e-3, radius);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI), rad(0.015, 0.028), z(-0.005, 0.035);
+  std::vector<int> found;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double t = angle(rng), r = rad(rng);
+    const Vector3d p(r * std::cos(t), r * std::sin(t), z(rng));
+    bins.candidates(p, found);
+    for (int k = 0; k < static_cast<int>(hex.mesh.triangles.size()); ++k) {
+      const auto& tri = hex.mesh.triangles[k];
+      const ClosestPoint q = closest_point_on_triangle(p, hex.mesh.nodes[tri[0]], hex.mesh.nodes[tri[1]],
+                                                       hex.mesh.nodes[tri[2]]);
+      if ((q.point - p).norm() < radius) CHECK(std::binary_search(found.begin(), found.end(), k));
+    }
+  }
+}
