@@ -1,0 +1,123 @@
+#include "fem/explicit_membrane.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "meshes/error.hpp"
+
+namespace flexmem::fem {
+
+void validate(const ExplicitMembraneParams& p) {
+  validate(p.material);
+  auto require = [](bool ok, const char* name, double value, const char* range) {
+    if (!ok) {
+      std::ostringstream msg;
+      msg << name << " = " << value << " is invalid: it must be " << range;
+      throw Error(msg.str());
+    }
+  };
+  require(std::isfinite(p.density) && p.density > 0.0, "membrane density", p.density, "a finite number > 0 kg/m^3");
+  require(std::isfinite(p.mass_scaling) && p.mass_scaling >= 1.0, "membrane mass_scaling", p.mass_scaling, ">= 1");
+  require(std::isfinite(p.damping_rate) && p.damping_rate >= 0.0, "membrane damping_rate", p.damping_rate,
+          "a finite number >= 0 1/s");
+}
+
+ExplicitMembrane::ExplicitMembrane(const meshes::SurfaceMesh& mesh, const ExplicitMembraneParams& params)
+    : params_(params),
+      elasticity_(plane_stress_matrix(params.material.youngs_modulus, params.material.poisson_ratio)),
+      triangles_(mesh.triangles),
+      x_(mesh.nodes) {
+  validate(params);
+  meshes::check_mesh(mesh, "FEM membrane");
+  const std::size_t n = x_.size();
+  v_.assign(n, Eigen::Vector3d::Zero());
+  f_.assign(n, Eigen::Vector3d::Zero());
+  external_.assign(n, Eigen::Vector3d::Zero());
+  prescribed_.assign(n, Eigen::Vector3d::Zero());
+  is_prescribed_.assign(n, {false, false, false});
+  m_.assign(n, 0.0);
+  elements_.reserve(triangles_.size());
+  for (const auto& t : triangles_) {
+    elements_.push_back(make_svk_triangle(x_[t[0]], x_[t[1]], x_[t[2]]));
+    reference_normal_.push_back((x_[t[1]] - x_[t[0]]).cross(x_[t[2]] - x_[t[0]]).normalized());
+    const double nodal = params.density * params.material.thickness * elements_.back().reference_area / 3.0;
+    for (int v : t) m_[v] += params.mass_scaling * nodal;
+  }
+}
+
+void ExplicitMembrane::prescribe_velocity(int node, const Eigen::Vector3d& velocity, const std::array<bool, 3>& axes) {
+  is_prescribed_.at(node) = axes;
+  prescribed_[node] = velocity;
+  for (int a = 0; a < 3; ++a)
+    if (axes[a]) v_[node][a] = velocity[a];
+}
+
+void ExplicitMembrane::release(int node) { is_prescribed_.at(node) = {false, false, false}; }
+
+void ExplicitMembrane::begin_step(double dt) {
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    if (m_[i] > 0.0) v_[i] += 0.5 * dt * (f_[i] - params_.damping_rate * m_[i] * v_[i]) / m_[i];
+    for (int a = 0; a < 3; ++a)
+      if (is_prescribed_[i][a]) v_[i][a] = prescribed_[i][a];
+    x_[i] += dt * v_[i];
+    external_[i].setZero();
+  }
+}
+
+double ExplicitMembrane::compute_forces() {
+  for (auto& f : f_) f.setZero();
+  double energy = 0.0;
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    const auto& t = triangles_[e];
+    const SvkResponse r = svk_response(elements_[e], elasticity_, params_.material.thickness, {x_[t[0]], x_[t[1]], x_[t[2]]});
+    for (int k = 0; k < 3; ++k) f_[t[k]] += r.force[k];
+    energy += r.energy;
+  }
+  for (std::size_t i = 0; i < f_.size(); ++i) f_[i] += external_[i];
+  return energy;
+}
+
+void ExplicitMembrane::end_step(double dt) {
+  // Damping on the half-step velocity keeps the kick explicit: v += dt/2 (f - alpha m v)/m.
+  const double a = 0.5 * dt * params_.damping_rate;
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    if (m_[i] <= 0.0) continue;
+    v_[i] = (v_[i] + 0.5 * dt * f_[i] / m_[i]) / (1.0 + a);
+    for (int k = 0; k < 3; ++k)
+      if (is_prescribed_[i][k]) v_[i][k] = prescribed_[i][k];
+  }
+}
+
+double ExplicitMembrane::critical_time_step() const {
+  double dt = std::numeric_limits<double>::infinity();
+  for (const auto& t : triangles_) {
+    dt = std::min(dt, svk_critical_time_step({x_[t[0]], x_[t[1]], x_[t[2]]}, params_.material.youngs_modulus,
+                                             params_.material.poisson_ratio, params_.density));
+  }
+  return dt * std::sqrt(params_.mass_scaling);
+}
+
+double ExplicitMembrane::kinetic_energy() const {
+  double k = 0.0;
+  for (std::size_t i = 0; i < x_.size(); ++i) k += 0.5 * m_[i] * v_[i].squaredNorm();
+  return k;
+}
+
+void ExplicitMembrane::check_elements(std::int64_t step) const {
+  for (std::size_t e = 0; e < triangles_.size(); ++e) {
+    const auto& t = triangles_[e];
+    const Eigen::Vector3d area2 = (x_[t[1]] - x_[t[0]]).cross(x_[t[2]] - x_[t[0]]);
+    const double ratio = 0.5 * area2.norm() / elements_[e].reference_area;
+    if (!std::isfinite(ratio) || ratio <= 1e-6 || area2.dot(reference_normal_[e]) <= 0.0) {
+      std::ostringstream msg;
+      msg << "FEM membrane element " << e << " is inverted or collapsed at step " << step
+          << " (area ratio " << ratio << ")";
+      throw Error(msg.str());
+    }
+  }
+}
+
+}  // namespace flexmem::fem

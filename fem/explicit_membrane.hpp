@@ -1,0 +1,73 @@
+#pragma once
+// The FEM membrane for coupled dynamics: total-Lagrangian SVK triangles (fem/membrane_svk),
+// lumped nodal masses rho t A / 3, optional mass scaling, mass-proportional viscous
+// damping, prescribed-velocity nodes (clamped bands), integrated by velocity Verlet in
+// the same three phases as the DEM step so one time loop can drive both:
+//   begin_step(dt)  half kick with the last forces, drift;
+//   compute_forces() internal forces at the new positions, plus external_force;
+//   end_step(dt)    second half kick.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "fem/membrane_material.hpp"
+#include "fem/membrane_svk.hpp"
+#include "meshes/surface_mesh.hpp"
+
+namespace flexmem::fem {
+
+struct ExplicitMembraneParams {
+  MembraneMaterial material;
+  double density = 1000.0;      // kg/m^3, rho of the membrane material
+  double mass_scaling = 1.0;    // >= 1, multiplies every nodal mass (raises the stable step)
+  double damping_rate = 0.0;    // 1/s, alpha >= 0: damping force -alpha m v on every node
+};
+
+// Throws flexmem::Error naming the parameter, value and range.
+void validate(const ExplicitMembraneParams& params);
+
+class ExplicitMembrane {
+ public:
+  // The reference (stress-free) configuration is `mesh` as given.
+  ExplicitMembrane(const meshes::SurfaceMesh& mesh, const ExplicitMembraneParams& params);
+
+  // The chosen Cartesian components of node `node` move with `velocity` from now on
+  // (their own dynamics are ignored); the others stay free.
+  void prescribe_velocity(int node, const Eigen::Vector3d& velocity, const std::array<bool, 3>& axes = {true, true, true});
+  void release(int node);
+
+  void begin_step(double dt);
+  // Internal forces into force(), then adds external_force(); returns the strain energy, J.
+  double compute_forces();
+  void end_step(double dt);
+
+  // Largest stable step over all elements, scaled by the mass scaling, s.
+  double critical_time_step() const;
+
+  const std::vector<Eigen::Vector3d>& positions() const { return x_; }
+  std::vector<Eigen::Vector3d>& positions() { return x_; }
+  const std::vector<Eigen::Vector3d>& velocities() const { return v_; }
+  std::vector<Eigen::Vector3d>& velocities() { return v_; }
+  const std::vector<Eigen::Vector3d>& force() const { return f_; }
+  // Loads applied by the caller (contacts, pressure): cleared by begin_step.
+  std::vector<Eigen::Vector3d>& external_force() { return external_; }
+  const std::vector<double>& masses() const { return m_; }
+  const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
+  double kinetic_energy() const;
+  // Throws flexmem::Error naming the element and its area ratio when a triangle is
+  // inverted or collapsed (current area <= 1e-6 of the reference, or normal flipped).
+  void check_elements(std::int64_t step) const;
+
+ private:
+  ExplicitMembraneParams params_;
+  Eigen::Matrix3d elasticity_;
+  std::vector<std::array<int, 3>> triangles_;
+  std::vector<SvkTriangle> elements_;
+  std::vector<Eigen::Vector3d> reference_normal_;
+  std::vector<Eigen::Vector3d> x_, v_, f_, external_, prescribed_;
+  std::vector<double> m_;
+  std::vector<std::array<bool, 3>> is_prescribed_;
+};
+
+}  // namespace flexmem::fem
