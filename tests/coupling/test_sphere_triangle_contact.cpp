@@ -7,33 +7,14 @@
 #include <random>
 
 #include "coupling/sphere_triangle_contact.hpp"
+#include "flat_meshes.hpp"
 
 using namespace flexmem::coupling;
 using Eigen::Vector3d;
 
 namespace {
 
-// Flat triangular lattice in z = 0 (spacing a), rows alternately shifted by a/2, so every
-// interior vertex is shared by 6 triangles.
-flexmem::meshes::SurfaceMesh flat_lattice(int columns, int rows, double a) {
-  flexmem::meshes::SurfaceMesh mesh;
-  const double h = a * std::sqrt(3.0) / 2.0;
-  for (int j = 0; j < rows; ++j)
-    for (int i = 0; i < columns; ++i) mesh.nodes.emplace_back((i + 0.5 * (j % 2)) * a, j * h, 0.0);
-  auto id = [columns](int i, int j) { return j * columns + i; };
-  for (int j = 0; j + 1 < rows; ++j) {
-    for (int i = 0; i + 1 < columns; ++i) {
-      if (j % 2 == 0) {
-        mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
-        mesh.triangles.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-      } else {
-        mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-        mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      }
-    }
-  }
-  return mesh;
-}
+using flexmem::testing::flat_lattice;
 
 std::vector<int> all_triangles(const flexmem::meshes::SurfaceMesh& mesh) {
   std::vector<int> ids(mesh.triangles.size());

@@ -1,0 +1,92 @@
+#include "coupling/membrane_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "meshes/error.hpp"
+
+namespace flexmem::coupling {
+
+MembraneContacts::MembraneContacts(const meshes::SurfaceMesh& mesh, const MembraneContactParams& params,
+                                   double max_particle_radius)
+    : params_(params), topology_(make_surface_topology(mesh)), triangles_(mesh.triangles) {
+  dem::validate(params.law, "particle-membrane contact");
+  if (!(params.skin > 0.0) || !std::isfinite(params.skin)) {
+    std::ostringstream msg;
+    msg << "membrane contact skin = " << params.skin << " m is invalid: it must be > 0";
+    throw Error(msg.str());
+  }
+  if (!(params.surface_offset >= 0.0)) throw Error("membrane surface offset must be >= 0");
+  reach_ = max_particle_radius + params.surface_offset + params.skin;
+  rebuild_bins(mesh.nodes);
+}
+
+void MembraneContacts::rebuild_bins(const std::vector<Eigen::Vector3d>& nodes) {
+  bins_.emplace(nodes, triangles_, std::max(reach_, 1e-12), reach_);
+  built_at_ = nodes;
+  ++stats_.bin_builds;
+}
+
+int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, double dt) {
+  const auto& nodes = membrane.positions();
+  double moved = 0.0;
+  for (std::size_t k = 0; k < nodes.size(); ++k) moved = std::max(moved, (nodes[k] - built_at_[k]).squaredNorm());
+  if (std::sqrt(moved) > params_.skin) rebuild_bins(nodes);
+  if (history_.size() < static_cast<std::size_t>(p.size())) history_.resize(p.size());
+
+  const auto& node_velocity = membrane.velocities();
+  const auto& node_mass = membrane.masses();
+  auto& reactions = membrane.external_force();
+  stats_.contacts = 0;
+  stats_.normal_force_sum = 0.0;
+  for (int i = 0; i < p.size(); ++i) {
+    bins_->candidates(p.position[i], scratch_);
+    if (scratch_.empty() && history_[i].empty()) continue;
+    const auto contacts = sphere_triangle_contacts(p.position[i], p.radius[i], params_.surface_offset, nodes,
+                                                   triangles_, topology_, scratch_);
+    std::vector<History> next;
+    next.reserve(contacts.size());
+    for (const SphereTriangleContact& c : contacts) {
+      const auto& tri = triangles_[c.triangle];
+      Eigen::Vector3d surface_velocity = Eigen::Vector3d::Zero();
+      double surface_mass = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        surface_velocity += c.barycentric[k] * node_velocity[tri[k]];
+        surface_mass += c.barycentric[k] * node_mass[tri[k]];
+      }
+      // Inherit the nearest old spring within one radius, turned into the new tangent plane.
+      Eigen::Vector3d shear = Eigen::Vector3d::Zero();
+      double nearest = p.radius[i] * p.radius[i];
+      for (const History& h : history_[i]) {
+        const double d2 = (h.point - c.point).squaredNorm();
+        if (d2 < nearest) {
+          nearest = d2;
+          const Eigen::Vector3d tangential = h.shear - h.shear.dot(c.normal) * c.normal;
+          const double norm = tangential.norm();
+          shear = norm > 0.0 ? Eigen::Vector3d(tangential * (h.shear.norm() / norm)) : Eigen::Vector3d::Zero();
+        }
+      }
+      const double meff = surface_mass > 0.0 ? dem::effective_mass(p.mass[i], surface_mass) : p.mass[i];
+      const dem::LinearContactCoeffs coeffs{params_.law.normal_stiffness, params_.law.shear_stiffness,
+                                            params_.law.friction,
+                                            dem::normal_damping_coefficient(params_.law, meff),
+                                            dem::shear_damping_coefficient(params_.law, meff)};
+      const Eigen::Vector3d dv = p.velocity[i] - surface_velocity;
+      const Eigen::Vector3d spin = p.radius[i] * p.angular_velocity[i];
+      const dem::LinearContactForce f = dem::linear_contact(coeffs, c.normal, c.overlap, dv, spin, dt, true, shear);
+      const Eigen::Vector3d force(f.force[0], f.force[1], f.force[2]);
+      p.force[i] += force;
+      p.torque[i] -= p.radius[i] * Eigen::Vector3d(f.torque_arm[0], f.torque_arm[1], f.torque_arm[2]);
+      const auto node_forces = node_reactions(c.barycentric, force);
+      for (int k = 0; k < 3; ++k) reactions[tri[k]] += node_forces[k];
+      next.push_back({c.point, shear});
+      ++stats_.contacts;
+      stats_.normal_force_sum += f.normal_force;
+    }
+    history_[i] = std::move(next);
+  }
+  return stats_.contacts;
+}
+
+}  // namespace flexmem::coupling

@@ -1,0 +1,62 @@
+#pragma once
+// Contact between DEM spheres and the FEM membrane: the same linear law with Coulomb
+// friction and viscous damping as particle-particle contacts (dem/contact_linear), on
+// sphere-triangle contacts (coupling/sphere_triangle_contact), the membrane surface offset
+// by t/2 towards the specimen. Forces go to the triangle nodes by barycentric weights,
+// equal and opposite to those on the sphere, so momentum is conserved exactly.
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "coupling/sphere_triangle_contact.hpp"
+#include "coupling/triangle_bins.hpp"
+#include "dem/contact_linear.hpp"
+#include "dem/particles.hpp"
+#include "fem/explicit_membrane.hpp"
+
+namespace flexmem::coupling {
+
+struct MembraneContactParams {
+  dem::LinearContactParams law;  // kn, kt, mu, damping (per contact)
+  double surface_offset = 0.0;   // m, half the membrane thickness
+  double skin = 0.0;             // m, > 0: nodes may move this far before the triangle bins are rebuilt
+};
+
+class MembraneContacts {
+ public:
+  // `max_particle_radius` bounds every sphere that will be tested (m).
+  MembraneContacts(const meshes::SurfaceMesh& mesh, const MembraneContactParams& params, double max_particle_radius);
+
+  // Adds contact forces and torques to particles.force / torque and the reactions to
+  // membrane.external_force(); updates the shear histories. Call once per step, after the
+  // drift of both. Returns the number of contacts.
+  int apply(dem::Particles& particles, fem::ExplicitMembrane& membrane, double dt);
+
+  struct Stats {
+    int contacts = 0;
+    double normal_force_sum = 0.0;  // N
+    int bin_builds = 0;
+  };
+  const Stats& stats() const { return stats_; }
+  const MembraneContactParams& params() const { return params_; }
+
+ private:
+  void rebuild_bins(const std::vector<Eigen::Vector3d>& nodes);
+
+  MembraneContactParams params_;
+  double reach_ = 0.0;
+  SurfaceTopology topology_;
+  std::vector<std::array<int, 3>> triangles_;
+  std::optional<TriangleBins> bins_;
+  std::vector<Eigen::Vector3d> built_at_;
+  // Shear history per particle: contact points and springs of the last step, matched to
+  // the new contacts by proximity so a sphere rolling over an edge keeps its spring.
+  struct History {
+    Eigen::Vector3d point, shear;
+  };
+  std::vector<std::vector<History>> history_;
+  Stats stats_;
+  std::vector<int> scratch_;
+};
+
+}  // namespace flexmem::coupling

@@ -1,0 +1,156 @@
+// DEM sphere against the FEM membrane in one time loop: point load on a tensioned
+// membrane vs the analytical log profile, rolling across many triangles without force
+// spikes, one force at a shared vertex, exact momentum exchange.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "coupling/coupled_membrane_system.hpp"
+#include "flat_meshes.hpp"
+
+using namespace flexmem;
+using Eigen::Vector3d;
+
+namespace {
+
+fem::ExplicitMembraneParams latex(double damping_rate) {
+  fem::ExplicitMembraneParams p;
+  p.material = {1.25e6, 0.2, 3e-4};
+  p.density = 1000.0;
+  p.damping_rate = damping_rate;
+  return p;
+}
+
+coupling::MembraneContactParams contact_law() {
+  coupling::MembraneContactParams c;
+  c.law.normal_stiffness = 200.0;
+  c.law.shear_stiffness = 100.0;
+  c.law.friction = 0.5;
+  c.law.normal_damping_ratio = 0.3;
+  c.surface_offset = 0.0;
+  c.skin = 2e-4;
+  return c;
+}
+
+// One sphere of radius r (density 2500) in a DEM system with the given gravity and local damping.
+dem::DemSystem one_sphere(const Vector3d& position, double radius, const Vector3d& gravity, double local_damping) {
+  dem::DemConfig config;
+  config.gravity = gravity;
+  config.threads = 1;
+  dem::DemSystem system(config);
+  dem::Material material;
+  material.local_damping = local_damping;
+  const int m = system.add_material(material);
+  system.add_particle(position, radius, m);
+  return system;
+}
+
+}  // namespace
+
+TEST_CASE("membrane contact: sphere on a tensioned membrane gives the log point-load profile", "[coupling][membrane]") {
+  // Disk of radius 20 mm cut from a 1 mm lattice, boundary held, pre-stretched by eps0 = 2 %.
+  const auto disk = testing::flat_disk(testing::flat_lattice(46, 52, 1e-3), Vector3d(23e-3, 22e-3, 0), 20e-3);
+  const double eps0 = 0.02;
+  meshes::SurfaceMesh reference = disk;
+  for (auto& x : reference.nodes) x /= 1.0 + eps0;
+  fem::ExplicitMembrane membrane(reference, latex(400.0));
+  membrane.positions() = disk.nodes;
+  for (int v : disk.node_sets.at("boundary")) membrane.prescribe_velocity(v, Vector3d::Zero());
+
+  const double r = 2e-3;
+  dem::DemSystem dem = one_sphere(Vector3d(0.0, 0.0, r - 1e-6), r, Vector3d(0, 0, -9.81), 0.3);
+  coupling::MembraneContacts contacts(disk, contact_law(), r);
+  coupling::CoupledMembraneSystem coupled(dem, membrane, contacts);
+  const double dt = 0.5 * coupled.critical_time_step();
+  for (int step = 0; step < 8000; ++step) coupled.step(dt);
+
+  // Tension of the SVK membrane under equal biaxial stretch: N = t S = t E/(1-nu) (eps0 + eps0^2/2).
+  const double tension = 3e-4 * 1.25e6 / 0.8 * (eps0 + 0.5 * eps0 * eps0);
+  const double load = dem.particles().mass[0] * 9.81;
+  auto ring_height = [&](double radius) {
+    double sum = 0.0;
+    int count = 0;
+    for (const auto& x : membrane.positions()) {
+      if (std::abs(std::hypot(x.x(), x.y()) - radius) < 0.6e-3) {
+        sum += x.z();
+        ++count;
+      }
+    }
+    return sum / count;
+  };
+  // w(r) = P / (2 pi N) ln(a / r): compare the drop between two rings, independent of a.
+  const double r1 = 6e-3, r2 = 12e-3;
+  const double expected = load / (2.0 * M_PI * tension) * std::log(r2 / r1);
+  const double measured = ring_height(r2) - ring_height(r1);
+  CHECK(measured == Approx(expected).epsilon(0.05));
+  CHECK(contacts.stats().contacts == 1);
+  CHECK(contacts.stats().normal_force_sum == Approx(load).epsilon(1e-2));  // nearly at rest: N = m g
+}
+
+TEST_CASE("membrane contact: a sphere rolling across many triangles feels no spikes at edges", "[coupling][membrane]") {
+  const auto mesh = testing::flat_lattice(18, 20, 0.5e-3);
+  fem::ExplicitMembrane membrane(mesh, latex(0.0));
+  for (int v = 0; v < static_cast<int>(mesh.nodes.size()); ++v) membrane.prescribe_velocity(v, Vector3d::Zero());
+  const double r = 2e-3;
+  const auto law = contact_law();
+  dem::DemSystem dem = one_sphere(Vector3d(1.5e-3, 1.7e-3, r), r, Vector3d(0, 0, -9.81), 0.0);
+  const double weight = dem.particles().mass[0] * 9.81;
+  dem.particles().position[0].z() = r - weight / law.law.normal_stiffness;  // start at rest on the surface
+  dem.particles().velocity[0] = Vector3d(0.4, 0.3, 0.0);
+  dem.particles().angular_velocity[0] = Vector3d(-0.3, 0.4, 0.0) / r;  // rolling without slip
+  coupling::MembraneContacts contacts(mesh, law, r);
+  coupling::CoupledMembraneSystem coupled(dem, membrane, contacts);
+  double worst = 0.0;
+  int multiple = 0;
+  for (int step = 0; step < 1200; ++step) {  // 12 ms: 6 mm of travel over 0.5 mm triangles
+    coupled.step(1e-5);
+    worst = std::max(worst, std::abs(contacts.stats().normal_force_sum - weight) / weight);
+    if (contacts.stats().contacts != 1) ++multiple;
+  }
+  CHECK(dem.particles().position[0].x() > 5.0e-3);
+  CHECK(multiple == 0);
+  CHECK(worst < 1e-6);  // flat surface: the normal force stays m g to round-off
+  CHECK(dem.particles().velocity[0].x() == Approx(0.4).epsilon(1e-6));  // rolling: no friction work
+}
+
+TEST_CASE("membrane contact: a sphere pushed on a vertex of six triangles gets one force", "[coupling][membrane]") {
+  const auto mesh = testing::flat_lattice(7, 7, 1e-3);
+  const int vertex = 3 * 7 + 3;
+  fem::ExplicitMembrane membrane(mesh, latex(0.0));
+  for (int v = 0; v < static_cast<int>(mesh.nodes.size()); ++v) membrane.prescribe_velocity(v, Vector3d::Zero());
+  const double r = 1e-3, overlap = 1e-5;
+  dem::DemSystem dem = one_sphere(mesh.nodes[vertex] + Vector3d(0, 0, r - overlap), r, Vector3d::Zero(), 0.0);
+  coupling::MembraneContacts contacts(mesh, contact_law(), r);
+  coupling::CoupledMembraneSystem coupled(dem, membrane, contacts);
+  coupled.step(1e-9);
+  CHECK(contacts.stats().contacts == 1);
+  // One linear spring: F = kn * overlap (the sphere barely moved in 1e-9 s).
+  CHECK(dem.particles().force[0].z() == Approx(200.0 * overlap).epsilon(1e-6));
+  Vector3d reaction = Vector3d::Zero();
+  for (const auto& f : membrane.external_force()) reaction += f;
+  CHECK((reaction + dem.particles().force[0]).norm() < 1e-15);
+}
+
+TEST_CASE("membrane contact: sphere and free membrane exchange momentum exactly", "[coupling][membrane]") {
+  const auto mesh = testing::flat_lattice(9, 9, 1e-3);
+  fem::ExplicitMembrane membrane(mesh, latex(0.0));
+  const double r = 1e-3;
+  dem::DemSystem dem = one_sphere(Vector3d(4e-3, 3.5e-3, r + 1e-5), r, Vector3d::Zero(), 0.0);
+  dem.particles().velocity[0] = Vector3d(0.01, 0.0, -0.2);
+  auto momentum = [&] {
+    Vector3d total = dem.particles().mass[0] * dem.particles().velocity[0];
+    for (std::size_t k = 0; k < membrane.masses().size(); ++k) total += membrane.masses()[k] * membrane.velocities()[k];
+    return total;
+  };
+  const Vector3d before = momentum();
+  coupling::MembraneContacts contacts(mesh, contact_law(), r);
+  coupling::CoupledMembraneSystem coupled(dem, membrane, contacts);
+  const double dt = 0.3 * coupled.critical_time_step();
+  int touched = 0;
+  for (int step = 0; step < 3000; ++step) {
+    coupled.step(dt);
+    touched += contacts.stats().contacts > 0;
+  }
+  CHECK(touched > 10);
+  CHECK((momentum() - before).norm() < 1e-12 * before.norm());
+}
