@@ -7,5 +7,10 @@
 namespace flexmem::apps {
 
 void add_mesh_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_stiffness_command(CLI::App& app);
+void add_verify_command(CLI::App& app);
+void add_convergence_command(CLI::App& app);
+void add_triaxial_command(CLI::App& app);
 
 }  // namespace flexmem::apps

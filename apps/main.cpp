@@ -14,6 +14,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("flexmem ") + FLEXMEM_VERSION);
   app.require_subcommand(1);
   flexmem::apps::add_mesh_command(app);
+  flexmem::apps::add_bench_command(app);
+  flexmem::apps::add_stiffness_command(app);
+  flexmem::apps::add_verify_command(app);
+  flexmem::apps::add_convergence_command(app);
+  flexmem::apps::add_triaxial_command(app);
 
   try {
     app.parse(argc, argv);

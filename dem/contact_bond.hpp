@@ -2,6 +2,7 @@
 // Linear contact bond (paper §3.3.1): normal and shear springs that carry tension,
 // no friction, no moment. Bonds come from an explicit edge list (e.g. mesh edges).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <string>

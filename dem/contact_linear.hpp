@@ -2,6 +2,7 @@
 // Linear spring-dashpot contact with Coulomb friction and incremental shear history
 // (the Cundall-Strack / LAMMPS gran/hooke/history law), as small pure functions.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <string>
 
@@ -45,48 +46,98 @@ struct LinearContactCoeffs {
   double kn, kt, mu, cn, ct;
 };
 
+// Plain arrays (not Eigen) so the hot loop stays scalar (no store-forwarding stalls).
 struct LinearContactForce {
-  Eigen::Vector3d force;       // N, on i (j receives -force)
-  Eigen::Vector3d torque_arm;  // n x Ft: torque_i -= r_i * arm, torque_j -= r_j * arm
+  double force[3];             // N, on i (j receives -force)
+  double torque_arm[3];        // n x Ft: torque_i -= r_i * arm, torque_j -= r_j * arm
   double normal_force;         // N, kn delta - cn vn (compression > 0)
   double dissipated_viscous;   // J, dashpot work over this step (energy book-keeping)
   double dissipated_friction;  // J, shear-spring energy released by sliding this step
 };
 
+// The law on scalars, branch-free (selects only) so that linear_contact_batch vectorizes and
+// every caller (pair batch, walls, measurements) rounds exactly alike.
+// In: unit normal n (j to i), overlap, relative velocity dv = v_i - v_j, spin = r_i w_i + r_j w_j.
+// In/out: shear s. Out: force f on i, torque arm a = n x Ft, normal force fn, dissipation.
+[[gnu::always_inline]] inline void linear_contact_lane(
+    double kn, double kt, double mu, double cn, double ct, double nx, double ny, double nz,
+    double overlap, double dvx, double dvy, double dvz, double spx, double spy, double spz,
+    double dt, bool update_shear, double& sx, double& sy, double& sz, double& fx, double& fy,
+    double& fz, double& ax, double& ay, double& az, double& fn, double& dvisc, double& dfric) {
+  const double vn = dvx * nx + dvy * ny + dvz * nz;
+  // relative tangential velocity at the contact point: dv - vn n - spin x n
+  const double tx = dvx - vn * nx - (spy * nz - spz * ny);
+  const double ty = dvy - vn * ny - (spz * nx - spx * nz);
+  const double tz = dvz - vn * nz - (spx * ny - spy * nx);
+  fn = kn * overlap - cn * vn;
+  double hx = sx, hy = sy, hz = sz;
+  if (update_shear) {
+    hx += tx * dt;
+    hy += ty * dt;
+    hz += tz * dt;
+    const double hn = hx * nx + hy * ny + hz * nz;  // keep the spring in the tangent plane
+    hx -= hn * nx;
+    hy -= hn * ny;
+    hz -= hn * nz;
+  }
+  double gx = -(kt * hx + ct * tx), gy = -(kt * hy + ct * ty), gz = -(kt * hz + ct * tz);
+  const double ft2 = gx * gx + gy * gy + gz * gz;
+  const double cap = mu * std::abs(fn);
+  const bool slide = ft2 > cap * cap;  // Coulomb: |Ft| <= mu |Fn|
+  const double ratio = slide ? cap / std::sqrt(ft2) : 1.0;
+  const double d = kt > 0.0 ? ct / kt : 0.0;
+  // sliding: the spring keeps what the cap allows
+  const double px = ratio * (hx + d * tx) - d * tx, py = ratio * (hy + d * ty) - d * ty,
+               pz = ratio * (hz + d * tz) - d * tz;
+  const double e_trial = 0.5 * kt * (hx * hx + hy * hy + hz * hz);
+  const double e_slid = 0.5 * kt * (px * px + py * py + pz * pz);
+  dfric = slide ? e_trial - e_slid : 0.0;
+  sx = slide ? px : hx;
+  sy = slide ? py : hy;
+  sz = slide ? pz : hz;
+  gx = slide ? gx * ratio : gx;
+  gy = slide ? gy * ratio : gy;
+  gz = slide ? gz * ratio : gz;
+  fx = fn * nx + gx;
+  fy = fn * ny + gy;
+  fz = fn * nz + gz;
+  ax = ny * gz - nz * gy;
+  ay = nz * gx - nx * gz;
+  az = nx * gy - ny * gx;
+  dvisc = (cn * vn * vn + ct * (tx * tx + ty * ty + tz * tz)) * dt;
+}
+
 // One contact evaluation. n: unit normal from j to i; overlap = radius_sum - distance (> 0);
 // dv = v_i - v_j; spin = r_i w_i + r_j w_j (for a wall: r_i w_i).
-// shear (m) is the accumulated tangential displacement, updated in place when update_shear.
-inline LinearContactForce linear_contact(const LinearContactCoeffs& c, const Eigen::Vector3d& n,
-                                         double overlap, const Eigen::Vector3d& dv,
-                                         const Eigen::Vector3d& spin, double dt,
-                                         bool update_shear, Eigen::Vector3d& shear) {
-  LinearContactForce out;
-  const double vn = dv.dot(n);
-  const Eigen::Vector3d vt = dv - vn * n - spin.cross(n);  // relative tangential velocity at the contact point
-  const double fn = c.kn * overlap - c.cn * vn;
-  if (update_shear) {
-    shear += vt * dt;
-    shear -= shear.dot(n) * n;  // keep the spring in the tangent plane
-  }
-  Eigen::Vector3d ft = -(c.kt * shear + c.ct * vt);
-  const double ft2 = ft.squaredNorm();
-  const double cap = c.mu * std::abs(fn);
-  out.dissipated_friction = 0.0;
-  if (ft2 > cap * cap) {
-    const double ratio = cap / std::sqrt(ft2);
-    if (c.kt > 0.0) {
-      const double e_trial = 0.5 * c.kt * shear.squaredNorm();
-      const Eigen::Vector3d damp = (c.ct / c.kt) * vt;
-      shear = ratio * (shear + damp) - damp;  // slide: spring carries what the cap allows
-      out.dissipated_friction = e_trial - 0.5 * c.kt * shear.squaredNorm();
-    }
-    ft *= ratio;
-  }
-  out.force = fn * n + ft;
-  out.torque_arm = n.cross(ft);
-  out.normal_force = fn;
-  out.dissipated_viscous = (c.cn * vn * vn + c.ct * vt.squaredNorm()) * dt;
-  return out;
+// shear (m) is the accumulated tangential displacement, updated in place when update_shear
+// (and rescaled when sliding, as in LAMMPS gran/hooke/history).
+[[gnu::always_inline]] inline LinearContactForce linear_contact(
+    const LinearContactCoeffs& c, const Eigen::Vector3d& n, double overlap,
+    const Eigen::Vector3d& dv, const Eigen::Vector3d& spin, double dt, bool update_shear,
+    Eigen::Vector3d& shear) {
+  LinearContactForce o;
+  linear_contact_lane(c.kn, c.kt, c.mu, c.cn, c.ct, n[0], n[1], n[2], overlap, dv[0], dv[1], dv[2],
+                      spin[0], spin[1], spin[2], dt, update_shear, shear[0], shear[1], shear[2],
+                      o.force[0], o.force[1], o.force[2], o.torque_arm[0], o.torque_arm[1],
+                      o.torque_arm[2], o.normal_force, o.dissipated_viscous, o.dissipated_friction);
+  return o;
 }
+
+// A batch of particle-particle contacts as structure-of-arrays, evaluated in one vectorized
+// loop. Inputs: branch d = x_i - x_j with rsq = |d|^2 and the radius sum; outputs as above.
+struct LinearContactBatch {
+  static constexpr int capacity = 64;
+  int size = 0;
+  int pair[capacity], i[capacity], j[capacity];
+  double dx[capacity], dy[capacity], dz[capacity], rsq[capacity], radsum[capacity];
+  double dvx[capacity], dvy[capacity], dvz[capacity], spx[capacity], spy[capacity], spz[capacity];
+  double kn[capacity], kt[capacity], mu[capacity], cn[capacity], ct[capacity];
+  double sx[capacity], sy[capacity], sz[capacity];
+  double fx[capacity], fy[capacity], fz[capacity], ax[capacity], ay[capacity], az[capacity];
+  double fn[capacity], dvisc[capacity], dfric[capacity];
+};
+
+// Evaluates batch.size contacts: n = d / sqrt(rsq), overlap = radsum - sqrt(rsq).
+void linear_contact_batch(LinearContactBatch& batch, double dt, bool update_shear);
 
 }  // namespace flexmem::dem

@@ -1,7 +1,7 @@
 #pragma once
 // Energy book-keeping (J), for tests and monitoring. Stored energies are evaluated from
 // the current state; work and dissipation are accumulated step by step when
-// DemConfig::track_energy is on.
+// DemConfig::track_energy is on. Work of constraint forces on fixed dofs is not counted.
 namespace flexmem::dem {
 
 struct EnergyBook {
@@ -13,15 +13,14 @@ struct EnergyBook {
   double dissipated_friction = 0.0;// Coulomb sliding (accumulated)
   double dissipated_local = 0.0;   // Cundall local damping (accumulated)
   double work_gravity = 0.0;       // done on the particles (accumulated)
-  double work_external = 0.0;      // external_force/torque and the force hook (accumulated)
+  double work_external = 0.0;      // external_force (accumulated; the force hook's work is not counted)
   double work_walls = 0.0;         // done by moving walls on the particles (accumulated)
-  double work_fixity = 0.0;        // done by fixed dofs holding their prescribed velocity (accumulated)
 
   double kinetic() const { return kinetic_translation + kinetic_rotation; }
   // kinetic + springs - (works) + (dissipated): constant in an exact integration.
   double balance() const {
     return kinetic() + contact_spring + bond_spring + dissipated_viscous + dissipated_friction +
-           dissipated_local - work_gravity - work_external - work_walls - work_fixity;
+           dissipated_local - work_gravity - work_external - work_walls;
   }
 };
 

@@ -1,5 +1,6 @@
 #include "dem/membrane_pressure.hpp"
 
+#include <Eigen/Geometry>
 #include <string>
 
 #include "meshes/error.hpp"

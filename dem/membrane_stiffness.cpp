@@ -25,16 +25,6 @@ Eigen::Vector3d shear_row(const Eigen::Vector2d& n) {
 
 }  // namespace
 
-void validate_continuum_membrane(double E, double nu, double t) {
-  require_positive("youngs", E, "Pa");
-  require_positive("thickness", t, "m");
-  if (!std::isfinite(nu) || nu <= -1.0 || nu > 0.5) {
-    std::ostringstream msg;
-    msg << "poisson = " << nu << " is outside (-1, 0.5] for the continuum (FEM) membrane";
-    throw Error(msg.str());
-  }
-}
-
 void validate_ball_membrane(double E, double nu, double t) {
   require_positive("youngs", E, "Pa");
   require_positive("thickness", t, "m");

@@ -20,9 +20,6 @@ double shear_stiffness(double youngs_modulus, double poisson_ratio, double thick
 // the message points to the FEM model for larger nu.
 void validate_ball_membrane(double youngs_modulus, double poisson_ratio, double thickness);
 
-// Throws flexmem::Error unless E > 0, t > 0 and -1 < nu <= 1/2 (the continuum FEM's range).
-void validate_continuum_membrane(double youngs_modulus, double poisson_ratio, double thickness);
-
 // Eq. 22 (with the (2,2) entry E/(1-nu^2), see ERRATA): plane-stress C, Pa.
 PlaneElasticity plane_stress_elasticity(double youngs_modulus, double poisson_ratio);
 

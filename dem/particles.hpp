@@ -2,6 +2,7 @@
 // Spheres as structure-of-arrays: one std::vector per field, index = particle id.
 // Ids are stable: the engine never reorders particles (the membrane layer refers to them).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
 

@@ -110,8 +110,8 @@ SpecimenVolume specimen_volume(const std::vector<std::array<int, 3>>& triangles,
     throw Error("specimen volume: top platen z = " + std::to_string(top_z) + " m must lie above the bottom platen z = " +
                 std::to_string(bottom_z) + " m");
   }
-  const std::vector<Point> x = offset > 0.0 ? offset_surface(triangles, positions, offset) : positions;
-  if (offset == 0.0) check_nodes(triangles, x.size());
+  // offset_surface also rejects a negative or NaN offset and checks the node indices.
+  const std::vector<Point> x = offset_surface(triangles, positions, offset);
 
   SpecimenVolume out;
   out.height = top_z - bottom_z;

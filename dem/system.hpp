@@ -6,11 +6,13 @@
 //   1. v += dt/2 F/m, w += dt/2 T/I (free dofs), fixed dofs take their prescribed velocity;
 //      x += dt v; walls move (prescribed velocity or servo speed of the previous step)
 //   2. neighbour list rebuilt if some particle moved more than skin/2 since the last build
-//   3. F, T = contacts + bonds + walls + gravity + external_force/torque, then the force hook
-//   4. local damping; v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
+//   3. F, T = pair contacts, walls, gravity, external_force/torque, bonds, then the force hook
+//   4. local damping (kept in F, T); v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
 // Forces are reduced in a fixed order: the same case gives bitwise identical trajectories
 // for any thread count. Throws flexmem::Error on a non-finite position/velocity (naming the
 // particle and the step; the state is left as computed) and on dt above the critical estimate.
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <vector>
@@ -112,12 +114,27 @@ class DemSystem {
   void put_state(const DemState& s);
 
  private:
-  struct Impl;
-  void build_list();
-  void ensure_ready(double dt);
-  void evaluate_forces(double dt, bool update_shear);
-  void resolve_pair_coeffs();
+  struct Sums {  // per reduction block, summed in block order
+    double viscous = 0.0, friction = 0.0, local = 0.0, gravity = 0.0, external = 0.0, walls = 0.0;
+    int bad = 2147483647;  // first particle with a non-finite state
+  };
+  void build_list_from(const std::vector<Vec3>& reference);
+  void rebuild_exclusions();
+  std::vector<int> used_materials() const;
+  double estimate_critical_time_step() const;
+  void check_time_step(double dt) const;
   const LinearContactParams& contact_params(int a, int b) const;
+  template <bool Track> void evaluate(double dt, bool update, bool zeroed, bool fuse_kick);
+  template <bool Track>
+  void pair_rows(int block, double dt, bool update, bool scatter, Sums& s, LinearContactBatch& batch);
+  void gather_pairs(int k);
+  template <bool Track>
+  void wall_contact(int i, int mat, const Vec3& nrm, double dist, const Vec3& vw, double dt, bool update,
+                    Vec3& shear, double* f, double* t, WallLoad& load, Sums& s);
+  template <bool Track> void particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s);
+  template <bool Track> void finish_particle(int i, double dt, Sums& s);
+  void bond_forces(double dt, bool update);
+  void accumulate(const std::vector<Sums>& sums);
 
   DemConfig config_;
   Particles p_;
@@ -139,20 +156,35 @@ class DemSystem {
   std::vector<LinearContactCoeffs> coeffs_;
   std::vector<Vec3> shear_;                  // per list entry
   std::vector<Vec3> pair_force_, pair_arm_;  // per list entry (parallel reduction)
+  std::vector<unsigned char> pair_touch_;
   std::vector<Vec3> reference_;              // positions at the last build
   double skin_ = 0.0;
   bool list_valid_ = false;
   int builds_ = 0;
+  double dt_critical_ = 0.0;
 
   // wall contact history: per wall, dense per particle; touch bits per particle
   std::vector<std::vector<Vec3>> wall_shear_;
   std::vector<std::uint32_t> wall_touch_;
 
+  // bond scratch (parallel evaluation, serial scatter)
+  std::vector<Vec3> bond_force_, bond_arm_;
+  std::vector<double> bond_diss_;
+  std::vector<unsigned char> bond_state_;
+
+  struct PlaneGeom {
+    double n[3];
+    double offset;  // n . point; -inf for a disabled wall
+  };
+  std::vector<PlaneGeom> plane_geom_;
+  std::vector<Sums> sums_;
+  std::vector<LinearContactBatch> batch_;  // per thread scratch
+  std::vector<WallLoad> wall_partial_;
+
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool forces_current_ = false;
   EnergyBook acc_;
-  double dt_checked_ = 0.0;
 };
 
 }  // namespace flexmem::dem

@@ -1,0 +1,82 @@
+// `flexmem convergence`: the radius-ratio study (Fig. 5 done right): convergence.csv + .png.
+#include <cstdio>
+#include <memory>
+
+#include "apps/commands.hpp"
+#include "coupling/convergence_study.hpp"
+
+namespace flexmem::apps {
+namespace {
+
+struct ConvergenceOptions {
+  coupling::ConvergenceStudy study;
+  std::vector<double> ratios;
+  std::vector<std::string> models = {"ball", "fem"}, loads = {"tension"};
+  std::string bond_length = "lattice", end_bonds = "full", restraint = "auto";
+  bool quick = false, no_plot = false;
+  std::string out;
+};
+
+void run(ConvergenceOptions o) {
+  if (!o.ratios.empty()) {
+    o.study.ratios = o.ratios;
+  } else if (o.quick) {
+    o.study.ratios = coupling::quick_ratios();
+  }
+  o.study.models.clear();
+  for (const auto& m : o.models) o.study.models.push_back(coupling::parse_membrane_model(m));
+  o.study.loads.clear();
+  for (const auto& l : o.loads) o.study.loads.push_back(coupling::parse_verification_load(l));
+  o.study.base.bond_length = coupling::parse_bond_length(o.bond_length);
+  o.study.base.end_bond_factor = o.end_bonds == "full" ? 1.0 : 0.5;
+  o.study.base.restraint = coupling::parse_restraint(o.restraint);
+  o.study.plot = !o.no_plot;
+  std::printf("%8s %9s %8s %6s %-17s %13s %11s %11s %8s\n", "ratio", "actual", "nodes", "model", "load", "numeric",
+              "rel_error", "rel_nominal", "seconds");
+  double total = 0.0;
+  coupling::run_convergence_study(o.study, o.out, [&total](const coupling::ConvergenceRow& r) {
+    total += r.result.seconds;
+    std::printf("%8.4g %9.5g %8d %6s %-17s %13.6e %+11.3e %+11.3e %8.3f\n", r.ratio, r.result.actual_ratio,
+                r.result.nodes, coupling::to_string(r.model).c_str(), coupling::to_string(r.load).c_str(),
+                r.result.numeric, r.result.rel_error, r.result.rel_error_nominal, r.result.seconds);
+    std::fflush(stdout);
+  });
+  std::printf("total %.2f s; wrote %s/convergence.csv%s\n", total, o.out.c_str(), o.no_plot ? "" : " and convergence.png");
+}
+
+}  // namespace
+
+void add_convergence_command(CLI::App& app) {
+  auto o = std::make_shared<ConvergenceOptions>();
+  CLI::App* cmd = app.add_subcommand("convergence", "Radius-ratio study: error vs R/r for each model (Fig. 5)");
+  cmd->add_option("--ratios", o->ratios, "comma-separated R/r (default 10,15,20,25,30,35,40,50,60,70,80,90,100)")
+      ->delimiter(',');
+  cmd->add_option("--models", o->models, "comma-separated: ball, fem, shell")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"ball", "fem", "shell"}))
+      ->capture_default_str();
+  cmd->add_option("--loads", o->loads, "comma-separated: tension, pressure, clamped-pressure")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"tension", "pressure", "clamped-pressure"}))
+      ->capture_default_str();
+  cmd->add_flag("--quick", o->quick, "small ratios only (10, 15, 20) for tests");
+  cmd->add_option("--radius", o->study.base.cylinder.radius, "cylinder radius R [m]")->capture_default_str();
+  cmd->add_option("--height", o->study.base.cylinder.height, "cylinder height H [m]")->capture_default_str();
+  cmd->add_option("--youngs", o->study.base.youngs, "Young's modulus E [Pa]")->capture_default_str();
+  cmd->add_option("--poisson", o->study.base.poisson, "Poisson ratio")->capture_default_str();
+  cmd->add_option("--thickness", o->study.base.thickness, "membrane thickness t [m]")->capture_default_str();
+  cmd->add_option("--force", o->study.base.force, "axial force F [N]")->capture_default_str();
+  cmd->add_option("--pressure", o->study.base.pressure, "internal pressure p [Pa]")->capture_default_str();
+  cmd->add_option("--bond-length", o->bond_length, "lattice | nominal")
+      ->check(CLI::IsMember({"lattice", "nominal"}))
+      ->capture_default_str();
+  cmd->add_option("--end-bonds", o->end_bonds, "half | full")->check(CLI::IsMember({"half", "full"}))->capture_default_str();
+  cmd->add_option("--restraint", o->restraint, "auto | symmetry | minimal")
+      ->check(CLI::IsMember({"auto", "symmetry", "minimal"}))
+      ->capture_default_str();
+  cmd->add_flag("--no-plot", o->no_plot, "write the CSV only");
+  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace flexmem::apps

@@ -1,0 +1,110 @@
+// `flexmem triaxial`: the drained triaxial test with a bonded-ball membrane or a rigid wall.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "apps/commands.hpp"
+#include "coupling/triaxial.hpp"
+#include "coupling/triaxial_case.hpp"
+#include "meshes/error.hpp"
+
+namespace flexmem::apps {
+namespace {
+
+struct TriaxialCommandOptions {
+  std::string case_file;
+  std::string out = "triaxial-out";
+  std::string resume;
+  bool quick = false, print_case = false, no_plots = false, quiet = false;
+  long long stop_after_steps = -1;
+};
+
+// scripts/plot_triaxial.py next to the working directory or above the executable (build trees).
+std::filesystem::path find_plot_script() {
+  if (const char* env = std::getenv("FLEXMEM_SCRIPTS_DIR")) return std::filesystem::path(env) / "plot_triaxial.py";
+  std::vector<std::filesystem::path> places{std::filesystem::current_path()};
+  std::error_code ec;
+  auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  for (int up = 0; !ec && up < 4 && exe.has_parent_path(); ++up) places.push_back(exe = exe.parent_path());
+  for (const auto& p : places)
+    if (std::filesystem::exists(p / "scripts" / "plot_triaxial.py")) return p / "scripts" / "plot_triaxial.py";
+  return {};
+}
+
+void make_figures(const std::filesystem::path& dir) {
+  const std::filesystem::path script = find_plot_script();
+  if (script.empty()) {
+    std::printf("figures: scripts/plot_triaxial.py not found; run /usr/bin/python3 scripts/plot_triaxial.py %s\n", dir.c_str());
+    return;
+  }
+  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "' > /dev/null";
+  if (std::system(command.c_str()) != 0) {
+    std::printf("figures: '%s' failed (needs /usr/bin/python3 with h5py and matplotlib)\n", command.c_str());
+  } else {
+    std::printf("figures: PNGs written to %s\n", dir.c_str());
+  }
+}
+
+void print_summary(const coupling::TriaxialSummary& s, const std::filesystem::path& dir) {
+  if (!s.finished) {
+    std::printf("interrupted in stage %s at step %lld; continue with: flexmem triaxial --resume %s\n", s.stage.c_str(),
+                static_cast<long long>(s.steps), dir.c_str());
+    return;
+  }
+  std::printf("triaxial run finished: %s\n", dir.c_str());
+  std::printf("  particles %lld, membrane balls %lld, steps %lld, time step %.4g s\n", static_cast<long long>(s.particles),
+              static_cast<long long>(s.membrane_balls), static_cast<long long>(s.steps), s.time_step);
+  std::printf("  consolidated porosity %.4f, coordination number %.3f\n", s.consolidated_porosity, s.consolidated_coordination);
+  std::printf("  final axial strain %.2f %%, q %.2f kPa (peak %.2f kPa), volumetric strain %.3f %%\n", 100 * s.final_axial_strain,
+              s.final_q / 1e3, s.peak_q / 1e3, 100 * s.final_volumetric_strain);
+  std::printf("  wall time %.1f s, %.3g particle-steps/s\n", s.wall_seconds, s.particle_steps_per_second);
+}
+
+void run(const TriaxialCommandOptions& o) {
+  coupling::TriaxialOptions options;
+  options.quiet = o.quiet;
+  options.stop_after_steps = o.stop_after_steps;
+  if (!o.resume.empty()) {
+    if (!o.case_file.empty() || o.quick) throw flexmem::Error("--resume continues a run as it was started: give no CASE.toml or --quick with it");
+    const auto summary = coupling::resume_triaxial(o.resume, options);
+    print_summary(summary, o.resume);
+    if (summary.finished && !o.no_plots) make_figures(o.resume);
+    return;
+  }
+  coupling::TriaxialCase c = o.case_file.empty() ? coupling::default_triaxial_case() : coupling::read_triaxial_case(o.case_file);
+  if (o.quick) c = coupling::quick_variant(c);
+  coupling::validate(c);
+  if (o.print_case) {
+    std::fputs(coupling::to_toml(c).c_str(), stdout);
+    return;
+  }
+  options.out_dir = o.out;
+  const auto summary = coupling::run_triaxial(c, options);
+  print_summary(summary, o.out);
+  if (summary.finished && !o.no_plots) make_figures(o.out);
+}
+
+}  // namespace
+
+void add_triaxial_command(CLI::App& app) {
+  auto o = std::make_shared<TriaxialCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "triaxial",
+      "Drained DEM triaxial test with a bonded-ball membrane or a rigid wall (paper §5-§8); with no CASE.toml the\n"
+      "built-in default case (T1, ball membrane, small specimen). Keys: cases/README.md.");
+  cmd->add_option("case", o->case_file, "TOML case file (cases/*.toml)")->check(CLI::ExistingFile);
+  cmd->add_option("--out,-o", o->out, "output folder (history.csv, triaxial.h5, triaxial.xdmf, checkpoint.h5, PNGs)")
+      ->capture_default_str();
+  cmd->add_flag("--quick", o->quick, "small fast version: ~150 particles, to at most 3 % axial strain");
+  cmd->add_option("--resume", o->resume, "continue the interrupted run in this folder")->check(CLI::ExistingDirectory);
+  cmd->add_flag("--print-case", o->print_case, "print the resolved case (every key) as TOML and exit");
+  cmd->add_flag("--no-plots", o->no_plots, "do not run scripts/plot_triaxial.py at the end");
+  cmd->add_flag("--quiet,-q", o->quiet, "no progress lines");
+  cmd->add_option("--stop-after-steps", o->stop_after_steps, "testing: checkpoint and stop after this many steps")
+      ->group("");  // hidden
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace flexmem::apps

@@ -1,0 +1,92 @@
+#include "coupling/convergence_study.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "coupling/atomic_file.hpp"
+#include "meshes/error.hpp"
+
+namespace flexmem::coupling {
+namespace {
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+}  // namespace
+
+std::vector<double> quick_ratios() { return {10, 15, 20}; }
+
+std::string convergence_csv(const std::vector<ConvergenceRow>& rows) {
+  std::ostringstream s;
+  s << "ratio,actual_ratio,nodes,model,load,numeric,analytic,rel_error,analytic_nominal,rel_error_nominal,seconds\n";
+  for (const ConvergenceRow& r : rows) {
+    const VerificationResult& v = r.result;
+    s << number(r.ratio) << "," << number(v.actual_ratio) << "," << v.nodes << "," << to_string(r.model) << ","
+      << to_string(r.load) << "," << number(v.numeric) << "," << number(v.analytic) << "," << number(v.rel_error)
+      << "," << number(v.analytic_nominal) << "," << number(v.rel_error_nominal) << "," << number(v.seconds) << "\n";
+  }
+  return s.str();
+}
+
+void plot_convergence(const std::filesystem::path& csv, const std::filesystem::path& png) {
+  // The script sits in the source tree beside this file's folder (no install step).
+  const std::filesystem::path script =
+      std::filesystem::path(__FILE__).parent_path().parent_path() / "scripts" / "plot_convergence.py";
+  if (!std::filesystem::exists(script)) throw Error("plot script not found: " + script.string());
+  const std::string cmd = "/usr/bin/python3 " + shell_quote(script.string()) + " " + shell_quote(csv.string()) + " " +
+                          shell_quote(png.string()) + " > /dev/null";
+  if (std::system(cmd.c_str()) != 0) throw Error("plotting failed: " + cmd);
+}
+
+std::vector<ConvergenceRow> run_convergence_study(const ConvergenceStudy& study, const std::filesystem::path& dir,
+                                                  const std::function<void(const ConvergenceRow&)>& progress) {
+  if (study.ratios.empty() || study.models.empty() || study.loads.empty())
+    throw Error("convergence: ratios, models and loads must each name at least one entry");
+  // Validate every case before any work or output.
+  for (double ratio : study.ratios) {
+    for (MembraneModel m : study.models) {
+      for (VerificationLoad l : study.loads) {
+        VerificationCase c = study.base;
+        c.cylinder.ratio = ratio;
+        c.cylinder.ball_radius.reset();
+        c.model = m;
+        c.load = l;
+        validate(c);
+      }
+    }
+  }
+  ensure_writable_directory(dir);
+  std::vector<ConvergenceRow> rows;
+  for (double ratio : study.ratios) {
+    for (MembraneModel m : study.models) {
+      for (VerificationLoad l : study.loads) {
+        VerificationCase c = study.base;
+        c.cylinder.ratio = ratio;
+        c.cylinder.ball_radius.reset();
+        c.model = m;
+        c.load = l;
+        ConvergenceRow row{ratio, m, l, run_verification(c)};
+        row.result.mesh = {};
+        row.result.displacements.clear();
+        row.result.displacements.shrink_to_fit();
+        if (progress) progress(row);
+        rows.push_back(std::move(row));
+      }
+    }
+  }
+  write_file_atomically(dir / "convergence.csv", convergence_csv(rows));
+  if (study.plot) plot_convergence(dir / "convergence.csv", dir / "convergence.png");
+  return rows;
+}
+
+}  // namespace flexmem::coupling

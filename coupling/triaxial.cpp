@@ -1,0 +1,810 @@
+#include "coupling/triaxial.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "coupling/atomic_file.hpp"
+#include "coupling/stop_signal.hpp"
+#include "coupling/triaxial_checkpoint.hpp"
+#include "coupling/triaxial_output.hpp"
+#include "dem/fabric.hpp"
+#include "dem/membrane_pressure.hpp"
+#include "dem/membrane_profile.hpp"
+#include "dem/membrane_stiffness.hpp"
+#include "dem/specimen_generation.hpp"
+#include "dem/specimen_volume.hpp"
+#include "dem/system.hpp"
+#include "dem/triaxial_strains.hpp"
+#include "meshes/error.hpp"
+#include "meshes/hex_cylinder.hpp"
+
+namespace flexmem::coupling {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using dem::Vec3;
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+// The engine has no per-pair "no contact" switch: membrane-platen contacts get a stiffness
+// so small that their force (< 1e-10 N at cm overlaps) is nothing (issue 5: contacts off).
+constexpr double off_stiffness = 1e-9;
+constexpr std::int64_t radius_update_interval = 10;  // steps between radius-expansion updates
+
+std::string fmt(const char* format, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, a);
+  return buf;
+}
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+class Run {
+ public:
+  Run(const TriaxialCase& c, const TriaxialOptions& o) : case_(c), options_(o) {
+    validate(case_);
+    ensure_writable_directory(options_.out_dir);
+    std::error_code ec;
+    std::filesystem::remove(options_.out_dir / checkpoint_file_name, ec);  // a fresh run replaces an old one
+    record_.name = case_.run.name;
+    record_.case_toml = to_toml(case_);
+    start_fresh();
+  }
+
+  Run(const std::filesystem::path& dir, const TriaxialOptions& o) : options_(o) {
+    options_.out_dir = dir;
+    TriaxialCheckpoint cp = read_triaxial_checkpoint(dir / checkpoint_file_name);
+    case_ = parse_triaxial_case(cp.record.case_toml, (dir / "checkpoint.h5:/record/case").string());
+    record_ = std::move(cp.record);
+    st_ = cp.driver;
+    sys_ = std::make_unique<dem::DemSystem>(cp.dem);
+    note("resumed at step " + std::to_string(sys_->step_count()) + " (stage " + stage_name(st_.stage) + ")");
+  }
+
+  TriaxialSummary execute() {
+    StopSignalGuard guard;
+    csv_ = std::make_unique<HistoryCsv>(options_.out_dir / "history.csv", record_.history);
+    start_time_ = last_checkpoint_ = last_progress_ = Clock::now();
+    progress_step_ = origin_step_ = sys_->step_count();
+    progress_strain_ = 0.0;
+    try {
+      while (st_.stage != TriaxialStage::done) {
+        bool completed = false;
+        switch (st_.stage) {
+          case TriaxialStage::generate: completed = generate(); break;
+          case TriaxialStage::consolidate: completed = consolidate(); break;
+          case TriaxialStage::install:
+          case TriaxialStage::release: completed = settle(); break;
+          case TriaxialStage::shear: completed = shear(); break;
+          case TriaxialStage::done: completed = true; break;
+        }
+        if (!completed) return interrupted();
+        checkpoint();
+      }
+    } catch (const Error& e) {
+      // Keep everything measured so far; the message says where the run stopped.
+      try {
+        write_triaxial_files(options_.out_dir, record_);
+      } catch (const Error&) {
+      }
+      throw Error(std::string(e.what()) + "\n(run stopped in stage " + stage_name(st_.stage) + " at step " +
+                  std::to_string(sys_->step_count()) + "; data written so far is in " + options_.out_dir.string() + ")");
+    }
+    write_triaxial_files(options_.out_dir, record_);
+    return summary(true);
+  }
+
+ private:
+  // ------------------------------------------------------------------ set-up
+  void start_fresh() {
+    dem::DemConfig config;
+    config.threads = static_cast<int>(case_.run.threads);
+    sys_ = std::make_unique<dem::DemSystem>(config);
+    const SpecimenParameters& s = case_.specimen;
+    const double wall_radius = 0.5 * s.diameter;
+
+    dem::Material grain;
+    grain.density = s.density;
+    grain.local_damping = s.local_damping;
+    st_.mat_specimen = sys_->add_material(grain);
+    st_.mat_platen = sys_->add_material(dem::Material{});
+    st_.mat_cylinder = sys_->add_material(dem::Material{});
+    set_specimen_friction(s.consolidation_friction);
+    sys_->set_contact(st_.mat_platen, st_.mat_specimen, wall_contact(case_.walls.platen_friction));
+    sys_->set_contact(st_.mat_cylinder, st_.mat_specimen, wall_contact(case_.walls.cylinder_friction));
+
+    // Random sequential addition at reduced radii (solid fraction <= 0.25), then radius expansion.
+    dem::SeededRandom rng(static_cast<std::uint64_t>(case_.run.seed));
+    const int n = static_cast<int>(resolved_particle_count(s));
+    st_.final_radius = dem::sample_radii(n, s.radius_min, s.radius_max, rng);
+    const double solid = 1.0 - generation_porosity(s);
+    st_.growth_scale = std::min(1.0, std::cbrt(0.25 / solid));
+    std::vector<double> placed(st_.final_radius);
+    for (double& r : placed) r *= st_.growth_scale;
+    const auto x = dem::place_in_cylinder(placed, wall_radius, 0.0, s.height, rng);
+    for (int i = 0; i < n; ++i) sys_->add_particle(x[i], placed[i], st_.mat_specimen);
+    st_.specimen = n;
+
+    dem::PlaneWall bottom, top;
+    bottom.point = Vec3::Zero();
+    bottom.normal = Vec3::UnitZ();
+    top.point = Vec3(0, 0, s.height);
+    top.normal = -Vec3::UnitZ();
+    bottom.material = top.material = st_.mat_platen;
+    bottom.area = top.area = M_PI * wall_radius * wall_radius;
+    st_.bottom = sys_->add_plane_wall(bottom);
+    st_.top = sys_->add_plane_wall(top);
+    dem::CylinderWall cylinder;
+    cylinder.radius = wall_radius;
+    cylinder.height = s.height;
+    cylinder.material = st_.mat_cylinder;
+    st_.cylinder = sys_->add_cylinder_wall(cylinder);
+
+    // Generation time step from the smallest placed sphere with a bound of 16 springs per dof.
+    const double m = 4.0 / 3.0 * M_PI * std::pow(s.radius_min * st_.growth_scale, 3) * s.density;
+    const double k = std::max(s.normal_stiffness, s.shear_stiffness) * 16.0;
+    st_.dt = case_.run.timestep_fraction * std::min(std::sqrt(2.0 * m / k), std::sqrt(0.8 * m / (16.0 * std::max(s.shear_stiffness, 1e-300))));
+    if (case_.run.timestep > 0.0) st_.dt = case_.run.timestep;
+    st_.stage = TriaxialStage::generate;
+    st_.stage_start = 0;
+    note("specimen: " + std::to_string(n) + " spheres, radius " + fmt("%.4g", s.radius_min) + "-" + fmt("%.4g", s.radius_max) +
+         " m, generation porosity " + fmt("%.4f", generation_porosity(s)) + ", placed at " + fmt("%.3f", st_.growth_scale) +
+         " x radius, grown over " + std::to_string(case_.consolidation.growth_steps) + " steps");
+  }
+
+  dem::LinearContactParams specimen_contact(double friction) const {
+    dem::LinearContactParams p;
+    p.normal_stiffness = case_.specimen.normal_stiffness;
+    p.shear_stiffness = case_.specimen.shear_stiffness;
+    p.friction = friction;
+    p.normal_damping_ratio = p.shear_damping_ratio = case_.specimen.damping_ratio;
+    return p;
+  }
+  dem::LinearContactParams wall_contact(double friction) const {
+    dem::LinearContactParams p;
+    p.normal_stiffness = case_.walls.normal_stiffness;
+    p.shear_stiffness = case_.walls.shear_stiffness;
+    p.friction = friction;
+    p.normal_damping_ratio = p.shear_damping_ratio = case_.walls.damping_ratio;
+    return p;
+  }
+  void set_specimen_friction(double friction) { sys_->set_contact(st_.mat_specimen, st_.mat_specimen, specimen_contact(friction)); }
+
+  bool ball() const { return case_.test.boundary == "ball"; }
+  bool membrane_on() const { return st_.membrane_first >= 0; }
+  double bottom_z() const { return sys_->plane_wall(st_.bottom).point.z(); }
+  double top_z() const { return sys_->plane_wall(st_.top).point.z(); }
+  double wall_radius() const { return sys_->cylinder_wall(st_.cylinder).radius; }
+
+  // Time step = fraction x the engine's critical estimate (or the fixed run.timestep, checked).
+  void choose_time_step(const std::string& why) {
+    const double critical = sys_->critical_time_step();
+    if (case_.run.timestep > 0.0) {
+      if (case_.run.timestep > critical) {
+        throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", case_.run.timestep) +
+                    " s is above the stable limit " + fmt("%.6g", critical) + " s (" + why +
+                    "); use a smaller value or 0 (automatic)");
+      }
+      st_.dt = case_.run.timestep;
+    } else {
+      st_.dt = case_.run.timestep_fraction * critical;
+    }
+    note("time step " + fmt("%.4g", st_.dt) + " s = " + fmt("%.3g", st_.dt / critical) + " x critical estimate " +
+         fmt("%.4g", critical) + " s (" + why + ")");
+  }
+
+  // The engine rejects a step above its estimate, which can fall as contacts form: keep a margin.
+  void guard_time_step() {
+    const double critical = sys_->critical_time_step();
+    if (st_.dt > 0.9 * critical) {
+      if (case_.run.timestep > 0.0) {
+        throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s exceeds 0.9 x the critical estimate " +
+                    fmt("%.6g", critical) + " s reached at step " + std::to_string(sys_->step_count()));
+      }
+      st_.dt = case_.run.timestep_fraction * critical;
+      note("time step lowered to " + fmt("%.4g", st_.dt) + " s at step " + std::to_string(sys_->step_count()));
+    }
+  }
+
+  // ------------------------------------------------------------------ stages
+  bool generate() {
+    const std::int64_t growth = case_.consolidation.growth_steps;
+    for (;;) {
+      if (!poll()) return false;
+      const std::int64_t s = sys_->step_count() - st_.stage_start;
+      if (s % case_.consolidation.check_interval == 0) {
+        add_row(measure());
+        guard_time_step();
+      }
+      if (s % radius_update_interval == 0 || s >= growth) set_growth(growth > 0 ? std::min(1.0, double(s) / growth) : 1.0);
+      if (s >= growth) break;
+      sys_->step(st_.dt);
+    }
+    begin_consolidation();
+    return true;
+  }
+
+  void set_growth(double fraction) {
+    dem::Particles& p = sys_->particles();
+    const double scale = st_.growth_scale + (1.0 - st_.growth_scale) * fraction;
+    for (int i = 0; i < st_.specimen; ++i) {
+      const double r = st_.final_radius[i] * scale;
+      if (r == p.radius[i]) continue;
+      p.radius[i] = r;
+      p.mass[i] = 4.0 / 3.0 * M_PI * r * r * r * case_.specimen.density;
+      p.inertia[i] = 0.4 * p.mass[i] * r * r;
+    }
+    sys_->invalidate_neighbours();
+  }
+
+  void begin_consolidation() {
+    for (int k : {st_.bottom, st_.top}) {
+      dem::PlaneWall& w = sys_->plane_wall(k);
+      w.servo = servo();
+    }
+    sys_->cylinder_wall(st_.cylinder).servo = servo();
+    update_wall_geometry();
+    choose_time_step("specimen at full size");
+    start_stage(TriaxialStage::consolidate);
+  }
+
+  dem::Servo servo() const {
+    dem::Servo s;
+    s.enabled = true;
+    s.target_stress = case_.test.confining_stress;
+    s.relaxation = case_.consolidation.servo_relaxation;
+    s.max_velocity = case_.consolidation.servo_max_velocity;
+    return s;
+  }
+
+  // Platen areas follow the cylinder radius, the cylinder's contact height the platen distance.
+  void update_wall_geometry() {
+    const double area = M_PI * wall_radius() * wall_radius();
+    sys_->plane_wall(st_.bottom).area = area;
+    sys_->plane_wall(st_.top).area = area;
+    sys_->cylinder_wall(st_.cylinder).height = top_z() - bottom_z();
+  }
+
+  bool consolidate() {
+    const auto& cc = case_.consolidation;
+    for (;;) {
+      if (!poll()) return false;
+      const std::int64_t s = sys_->step_count() - st_.stage_start;
+      if (s % cc.check_interval == 0) {
+        update_wall_geometry();
+        guard_time_step();
+        const HistoryRow row = measure();
+        add_row(row);
+        const double target = case_.test.confining_stress;
+        const double worst = std::max({std::abs(row.wall_stress_top - target), std::abs(row.wall_stress_bottom - target),
+                                       std::abs(row.wall_stress_lateral - target)}) / target;
+        if (s > 0 && worst <= cc.stress_tolerance && row.unbalanced_ratio <= cc.unbalanced_force_ratio) {
+          st_.consolidated_porosity = row.porosity;
+          st_.consolidated_coordination = row.coordination;
+          note("consolidated after " + std::to_string(s) + " steps: wall stresses " + fmt("%.5g", row.wall_stress_top) + ", " +
+               fmt("%.5g", row.wall_stress_bottom) + ", " + fmt("%.5g", row.wall_stress_lateral) + " Pa, porosity " +
+               fmt("%.4f", row.porosity) + ", coordination " + fmt("%.3f", row.coordination) + " (mechanical " +
+               fmt("%.3f", row.coordination_mechanical) + "), unbalanced ratio " + fmt("%.3g", row.unbalanced_ratio));
+          break;
+        }
+        if (s >= cc.max_steps) {
+          throw Error(where(case_, "consolidation.max_steps") + "the specimen did not reach sigma_3 = " + fmt("%.6g", target) +
+                      " Pa within consolidation.max_steps = " + std::to_string(cc.max_steps) + " steps: wall stresses " +
+                      fmt("%.5g", row.wall_stress_top) + ", " + fmt("%.5g", row.wall_stress_bottom) + ", " +
+                      fmt("%.5g", row.wall_stress_lateral) + " Pa (tolerance " + fmt("%.3g", cc.stress_tolerance) +
+                      "), unbalanced ratio " + fmt("%.3g", row.unbalanced_ratio) + " (target " +
+                      fmt("%.3g", cc.unbalanced_force_ratio) + "); raise max_steps or servo_max_velocity, or check the porosity");
+        }
+      }
+      sys_->step(st_.dt);
+    }
+    // Walls stop where they are; the specimen keeps its stress state.
+    for (int k : {st_.bottom, st_.top}) {
+      sys_->plane_wall(k).servo.enabled = false;
+      sys_->plane_wall(k).velocity.setZero();
+    }
+    set_specimen_friction(case_.specimen.friction);
+    if (ball()) {
+      install_membrane();
+      start_stage(TriaxialStage::install);
+    } else {
+      begin_shear();
+    }
+    return true;
+  }
+
+  void install_membrane() {
+    const MembraneParameters& mp = case_.membrane;
+    dem::Particles& p = sys_->particles();
+    for (int i = 0; i < st_.specimen; ++i) {
+      p.velocity[i].setZero();
+      p.angular_velocity[i].setZero();
+    }
+    dem::CylinderWall& cyl = sys_->cylinder_wall(st_.cylinder);
+    cyl.servo.enabled = false;
+    cyl.radial_velocity = 0.0;
+    cyl.enabled = false;
+
+    // Hex membrane at R_wall + gap r, its platen rings on the platens, extending beyond them.
+    const double r_req = membrane_ball_radius(case_);  // from the nominal geometry (case file)
+    meshes::CylinderSpec spec;
+    spec.radius = wall_radius() + mp.gap * r_req;
+    spec.height = top_z() - bottom_z();
+    spec.ball_radius = r_req;
+    spec.extension = mp.extension;
+    const meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
+    st_.membrane_radius = hex.radius;
+    st_.membrane_ball_radius = hex.ball_radius;
+    record_.membrane_ball_radius = hex.ball_radius;
+    record_.membrane_triangles = hex.mesh.triangles;
+    if (hex.ball_radius >= case_.specimen.radius_min) {
+      throw Error(where(case_, "membrane.ratio") + "membrane ball radius " + fmt("%.4g", hex.ball_radius) +
+                  " m is not smaller than the specimen particles (radius_min " + fmt("%.4g", case_.specimen.radius_min) + " m)");
+    }
+
+    // Eq. 25 bond stiffnesses; the membrane's mass is scaled so it does not limit the time step (§3.3.2).
+    dem::BondParams bond;
+    bond.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    bond.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    bond.normal_damping_ratio = bond.shear_damping_ratio = mp.damping_ratio;
+    const double dt_specimen = sys_->critical_time_step();
+    const double m = 4.0 / 3.0 * M_PI * std::pow(hex.ball_radius, 3) * mp.density;
+    // Bound of a membrane ball's diagonal stiffness: six bonds and three specimen contacts.
+    const double kt = 6.0 * std::max(bond.normal_stiffness, bond.shear_stiffness) +
+                      3.0 * std::max(mp.contact_normal_stiffness, mp.contact_shear_stiffness);
+    const double kr = 6.0 * bond.shear_stiffness + 3.0 * mp.contact_shear_stiffness;
+    double scale = 1.0;
+    if (mp.auto_density) {
+      scale = std::max(scale, dt_specimen * dt_specimen * kt / (2.0 * m));
+      if (kr > 0.0) scale = std::max(scale, dt_specimen * dt_specimen * kr / (0.8 * m));
+    }
+    st_.membrane_density_scale = scale;
+    dem::Material membrane;
+    membrane.density = mp.density;
+    membrane.density_scale = scale;
+    membrane.local_damping = mp.local_damping;
+    st_.mat_membrane = sys_->add_material(membrane);
+    dem::LinearContactParams touch;
+    touch.normal_stiffness = mp.contact_normal_stiffness;
+    touch.shear_stiffness = mp.contact_shear_stiffness;
+    touch.friction = mp.contact_friction;
+    touch.normal_damping_ratio = touch.shear_damping_ratio = mp.contact_damping_ratio;
+    sys_->set_contact(st_.mat_membrane, st_.mat_specimen, touch);
+    dem::LinearContactParams self;  // non-bonded membrane balls (wrinkles): as soft as the bonds
+    self.normal_stiffness = bond.normal_stiffness;
+    self.shear_stiffness = bond.shear_stiffness;
+    sys_->set_contact(st_.mat_membrane, st_.mat_membrane, self);
+    dem::LinearContactParams off;
+    off.normal_stiffness = off_stiffness;
+    sys_->set_contact(st_.mat_membrane, st_.mat_platen, off);
+    sys_->set_contact(st_.mat_membrane, st_.mat_cylinder, off);
+
+    st_.membrane_first = p.size();
+    st_.membrane_count = static_cast<int>(hex.mesh.nodes.size());
+    const Vec3 shift(0, 0, bottom_z());
+    for (const auto& x : hex.mesh.nodes) {
+      const int id = sys_->add_particle(x + shift, hex.ball_radius, st_.mat_membrane);
+      sys_->particles().fixity[id] = dem::fix_all;  // fixed while the specimen settles (§5.1)
+    }
+    const int params = sys_->add_bond_params(bond);
+    std::vector<std::array<int, 2>> edges;
+    for (const auto& e : meshes::unique_edges(hex.mesh)) edges.push_back({st_.membrane_first + e.nodes[0], st_.membrane_first + e.nodes[1]});
+    sys_->add_bonds(edges, params);
+    // Bands: nodes on or beyond the platen planes (the rings sit on them up to mesh rounding).
+    st_.band.clear();
+    const double tol = 1e-9 * spec.height;
+    for (int k = 0; k < st_.membrane_count; ++k) {
+      const double z = sys_->particles().position[st_.membrane_first + k].z();
+      if (z <= bottom_z() + tol || z >= top_z() - tol) st_.band.push_back(k);
+    }
+    choose_time_step("with membrane; specimen alone " + fmt("%.4g", dt_specimen) + " s");
+    note("membrane: " + std::to_string(hex.balls_per_ring) + " balls per ring x " + std::to_string(hex.rows + 2 * hex.extension_rows) +
+         " rows = " + std::to_string(st_.membrane_count) + " balls, r = " + fmt("%.5g", hex.ball_radius) + " m, R = " +
+         fmt("%.5g", hex.radius) + " m (R/r = " + fmt("%.2f", hex.ratio) + "), " + std::to_string(edges.size()) +
+         " bonds, Kn = " + fmt("%.5g", bond.normal_stiffness) + " N/m, Ks = " + fmt("%.5g", bond.shear_stiffness) +
+         " N/m (Eq. 25), density scale " + fmt("%.4g", scale) + (mp.auto_density ? " (automatic)" : "") + ", " +
+         std::to_string(st_.band.size()) + " clamped band balls");
+  }
+
+  // install: membrane fixed, specimen settles. release: pressure on, membrane free between the
+  // platens and clamped beyond them, settle.
+  bool settle() {
+    const auto& sp = case_.settle;
+    for (;;) {
+      if (!poll()) return false;
+      const std::int64_t s = sys_->step_count() - st_.stage_start;
+      if (pressure_active()) update_pressure(s);
+      if (s % case_.consolidation.check_interval == 0) {
+        guard_time_step();
+        const HistoryRow row = measure();
+        add_row(row);
+        check_escape();
+        if (s >= sp.min_steps && row.unbalanced_ratio <= sp.unbalanced_force_ratio) break;
+        if (s >= sp.max_steps) {
+          note(std::string("warning: stage ") + stage_name(st_.stage) + " stopped at settle.max_steps = " +
+               std::to_string(sp.max_steps) + " with unbalanced ratio " + fmt("%.3g", row.unbalanced_ratio) + " > " +
+               fmt("%.3g", sp.unbalanced_force_ratio));
+          break;
+        }
+      }
+      sys_->step(st_.dt);
+    }
+    if (st_.stage == TriaxialStage::install) {
+      release_membrane();
+      start_stage(TriaxialStage::release);
+    } else {
+      begin_shear();
+    }
+    return true;
+  }
+
+  bool pressure_active() const { return membrane_on() && st_.stage != TriaxialStage::install; }
+
+  void release_membrane() {
+    dem::Particles& p = sys_->particles();
+    for (int k = 0; k < st_.membrane_count; ++k) p.fixity[st_.membrane_first + k] = 0;
+    for (int k : st_.band) {
+      const int id = st_.membrane_first + k;
+      p.fixity[id] = dem::fix_translation;  // clamped: moves with its platen (§3.2)
+      p.prescribed_velocity[id].setZero();
+    }
+    update_pressure(0);
+  }
+
+  std::vector<Vec3> membrane_positions() const {
+    const auto& x = sys_->particles().position;
+    return {x.begin() + st_.membrane_first, x.begin() + st_.membrane_first + st_.membrane_count};
+  }
+
+  // Eq. 27 follower load, recomputed from the current positions every pressure_interval steps.
+  void update_pressure(std::int64_t stage_step) {
+    if (stage_step % case_.membrane.pressure_interval != 0) return;
+    const auto f = dem::membrane_pressure_forces(record_.membrane_triangles, membrane_positions(), case_.test.confining_stress);
+    auto& ext = sys_->particles().external_force;
+    for (int k = 0; k < st_.membrane_count; ++k) ext[st_.membrane_first + k] = f[k];
+  }
+
+  void begin_shear() {
+    const double v = case_.test.platen_speed;
+    sys_->plane_wall(st_.bottom).velocity = Vec3(0, 0, v);
+    sys_->plane_wall(st_.top).velocity = Vec3(0, 0, -v);
+    if (membrane_on()) {
+      dem::Particles& p = sys_->particles();
+      const double mid = 0.5 * (bottom_z() + top_z());
+      for (int k : st_.band) {
+        const int id = st_.membrane_first + k;
+        p.prescribed_velocity[id] = Vec3(0, 0, p.position[id].z() < mid ? v : -v);
+      }
+    } else {
+      update_wall_geometry();  // rigid: the cylinder servo keeps sigma_3 (it never stopped)
+    }
+    choose_time_step("shearing");
+    start_stage(TriaxialStage::shear);
+    st_.H0 = top_z() - bottom_z();
+    const Volumes vol = volumes();
+    st_.V0 = vol.divergence;
+    st_.V0_radial = vol.radial;
+    st_.next_output = 0.0;
+    st_.next_snapshot = 0;
+  }
+
+  bool shear() {
+    const double final_strain = case_.test.final_axial_strain;
+    std::vector<double> snaps = case_.output.snapshot_strains;
+    std::sort(snaps.begin(), snaps.end());
+    for (;;) {
+      if (!poll()) return false;
+      const std::int64_t s = sys_->step_count() - st_.stage_start;
+      if (pressure_active()) update_pressure(s);
+      if (!membrane_on() && s % case_.consolidation.check_interval == 0) update_wall_geometry();
+      const double strain = dem::axial_strain(st_.H0, top_z() - bottom_z());
+      const bool last = strain >= final_strain;
+      const bool output = strain >= st_.next_output - 1e-12 || last;
+      const bool snapshot = st_.next_snapshot < static_cast<int>(snaps.size()) && strain >= snaps[st_.next_snapshot] - 1e-12;
+      if (output || snapshot) {
+        if (!membrane_on()) update_wall_geometry();
+        const HistoryRow row = measure();
+        if (output) {
+          add_row(row);
+          while (st_.next_output <= strain + 1e-12) st_.next_output += case_.output.strain_interval;
+        }
+        while (st_.next_snapshot < static_cast<int>(snaps.size()) && strain >= snaps[st_.next_snapshot] - 1e-12) {
+          record_.snapshots.push_back(take_snapshot(strain));
+          ++st_.next_snapshot;
+        }
+        if (snapshot) write_triaxial_files(options_.out_dir, record_);
+        check_escape();
+        guard_time_step();
+      }
+      if (last) break;
+      sys_->step(st_.dt);
+    }
+    st_.stage = TriaxialStage::done;
+    st_.stage_start = sys_->step_count();
+    return true;
+  }
+
+  void start_stage(TriaxialStage s) {
+    st_.stage = s;
+    st_.stage_start = sys_->step_count();
+  }
+
+  // ------------------------------------------------------------------ measurements
+  struct Volumes {
+    double divergence = 0, radial = 0, bottom_area = 0, top_area = 0;
+  };
+
+  Volumes volumes() const {
+    Volumes v;
+    const double h = top_z() - bottom_z();
+    if (membrane_on()) {
+      // The specimen side of the membrane balls: offset by their radius (Eqs. 28-29).
+      const auto sv = dem::specimen_volume(record_.membrane_triangles, membrane_positions(), bottom_z(), top_z(), st_.membrane_ball_radius);
+      v = {sv.divergence, sv.radial_polyhedron, sv.bottom_area, sv.top_area};
+    } else {
+      const double a = M_PI * wall_radius() * wall_radius();
+      v = {a * h, a * h, a, a};
+    }
+    return v;
+  }
+
+  struct ContactSets {
+    std::vector<Vec3> normals;
+    std::vector<double> normal_forces;
+    std::vector<std::array<int, 2>> pairs;
+    double membrane_radial_force = 0.0;  // N, outward, exerted by the specimen on the membrane
+  };
+
+  ContactSets contact_sets() const {
+    ContactSets out;
+    const auto& x = sys_->particles().position;
+    for (const dem::ContactView& c : sys_->contacts()) {
+      if (c.i < st_.specimen && c.j < st_.specimen) {
+        out.normals.push_back(c.normal);
+        out.normal_forces.push_back(c.normal_force);
+        out.pairs.push_back({c.i, c.j});
+      } else if (c.i < st_.specimen && membrane_on() && c.j >= st_.membrane_first) {
+        const Vec3 on_membrane = -(c.normal_force * c.normal + c.shear_force);
+        Vec3 er(x[c.j].x(), x[c.j].y(), 0.0);
+        if (er.norm() > 0.0) out.membrane_radial_force += on_membrane.dot(er.normalized());
+      }
+    }
+    return out;
+  }
+
+  HistoryRow measure() const {
+    HistoryRow r;
+    r.stage = st_.stage;
+    r.step = static_cast<double>(sys_->step_count());
+    r.time = sys_->time();
+    const double h = top_z() - bottom_z();
+    r.height = h;
+    const Volumes vol = volumes();
+    r.volume_divergence = vol.divergence;
+    r.volume_radial = vol.radial;
+    r.cross_section = membrane_on() ? vol.divergence / h : M_PI * wall_radius() * wall_radius();
+    const auto& P = sys_->particles();
+    double solid = 0.0, radius_sum = 0.0;
+    for (int i = 0; i < st_.specimen; ++i) {
+      solid += 4.0 / 3.0 * M_PI * std::pow(P.radius[i], 3);
+      radius_sum += P.radius[i];
+    }
+    r.porosity = 1.0 - solid / vol.divergence;
+    const dem::WallLoad top = sys_->plane_wall_load(st_.top), bottom = sys_->plane_wall_load(st_.bottom);
+    r.top_force = top.normal_force;
+    r.bottom_force = bottom.normal_force;
+    r.wall_stress_top = top.stress;
+    r.wall_stress_bottom = bottom.stress;
+    r.wall_stress_lateral = sys_->cylinder_wall(st_.cylinder).enabled ? sys_->cylinder_wall_load(st_.cylinder).stress : nan;
+    // sigma_1 from the mean platen force over the mean cross-section V / H (the lab's area correction).
+    r.sigma1 = 0.5 * (top.normal_force + bottom.normal_force) / r.cross_section;
+    r.sigma3_applied = case_.test.confining_stress;
+    const ContactSets cs = contact_sets();
+    if (membrane_on()) {
+      const double lateral = 2.0 * std::sqrt(M_PI * r.cross_section) * h;  // 2 pi R_mean H
+      r.sigma3_measured = cs.membrane_radial_force / lateral;
+    } else {
+      r.sigma3_measured = r.wall_stress_lateral;
+    }
+    r.q = dem::deviator_stress(r.sigma1, r.sigma3_applied);
+    r.p = dem::mean_stress(r.sigma1, r.sigma3_applied);
+    const dem::CoordinationNumber z = dem::coordination_number(cs.pairs, st_.specimen);
+    r.coordination = z.mean;
+    r.coordination_mechanical = z.mechanical;
+    if (!cs.normals.empty()) {
+      const Eigen::Matrix3d phi = dem::fabric_tensor(cs.normals);
+      const dem::PrincipalFabric pf = dem::principal_fabric(phi);
+      r.fabric_1 = pf.values[0];
+      r.fabric_2 = pf.values[1];
+      r.fabric_3 = pf.values[2];
+      r.fabric_zz = phi(2, 2);
+      r.anisotropy = dem::anisotropy_degree(phi);
+    } else {
+      r.fabric_1 = r.fabric_2 = r.fabric_3 = r.fabric_zz = r.anisotropy = nan;
+    }
+    // Unbalanced force ratio: mean |F| of free specimen particles over the mean contact force.
+    double unbalanced = 0.0, contact = 0.0;
+    for (int i = 0; i < st_.specimen; ++i) unbalanced += P.force[i].norm();
+    for (double f : cs.normal_forces) contact += std::abs(f);
+    unbalanced /= std::max(1, st_.specimen);
+    r.unbalanced_ratio = cs.normal_forces.empty() || contact == 0.0 ? (unbalanced > 0 ? 1.0 : 0.0)
+                                                                   : unbalanced / (contact / cs.normal_forces.size());
+    r.kinetic_energy = sys_->kinetic_energy();
+    if (st_.stage == TriaxialStage::shear || st_.stage == TriaxialStage::done) {
+      r.axial_strain = dem::axial_strain(st_.H0, h);
+      r.volumetric_strain = dem::volumetric_strain(st_.V0, vol.divergence);
+      r.volumetric_strain_radial = dem::volumetric_strain(st_.V0_radial, vol.radial);
+      // Inertial number I = gamma_dot d sqrt(rho / p) with gamma_dot = 2 v / H.
+      const double d = 2.0 * radius_sum / std::max(1, st_.specimen);
+      r.inertial_number = 2.0 * case_.test.platen_speed / h * d * std::sqrt(case_.specimen.density / std::max(r.p, 1e-30));
+    } else {
+      r.axial_strain = r.volumetric_strain = r.volumetric_strain_radial = r.inertial_number = nan;
+    }
+    r.barrelling = membrane_on() ? dem::barrelling(profile()) : 0.0;
+    return r;
+  }
+
+  dem::MembraneProfile profile() const {
+    return dem::membrane_profile(membrane_positions(), bottom_z(), top_z(), static_cast<int>(case_.output.profile_bins));
+  }
+
+  Snapshot take_snapshot(double strain) const {
+    Snapshot s;
+    s.axial_strain = strain;
+    s.time = sys_->time();
+    s.step = sys_->step_count();
+    const auto& P = sys_->particles();
+    s.particle_position.assign(P.position.begin(), P.position.begin() + st_.specimen);
+    s.particle_velocity.assign(P.velocity.begin(), P.velocity.begin() + st_.specimen);
+    s.particle_radius.assign(P.radius.begin(), P.radius.begin() + st_.specimen);
+    const ContactSets cs = contact_sets();
+    s.contact_pairs = cs.pairs;
+    s.contact_normal_force = cs.normal_forces;
+    if (membrane_on()) {
+      s.membrane_position = membrane_positions();
+      const dem::MembraneProfile pr = profile();
+      s.profile_z = pr.z;
+      s.profile_radius = pr.radius;
+    }
+    bool any = false;
+    for (double f : cs.normal_forces) any = any || f > 0.0;
+    if (any) {
+      const dem::ForcePdf pdf = dem::normal_force_pdf(cs.normal_forces, static_cast<int>(case_.output.pdf_bins), case_.output.pdf_max_ratio);
+      s.pdf_edges = pdf.bin_edges;
+      s.pdf_density = pdf.density;
+    }
+    return s;
+  }
+
+  // A specimen particle outside the membrane (or platens) means the boundary failed: stop.
+  void check_escape() const {
+    const auto& x = sys_->particles().position;
+    const double r_max = case_.specimen.radius_max;
+    const double limit = membrane_on() ? st_.membrane_radius + 2.0 * st_.membrane_ball_radius + r_max : wall_radius() + r_max;
+    for (int i = 0; i < st_.specimen; ++i) {
+      const double rho = std::hypot(x[i].x(), x[i].y());
+      if (rho > limit || x[i].z() < bottom_z() - r_max || x[i].z() > top_z() + r_max || !x[i].allFinite()) {
+        throw Error("particle " + std::to_string(i) + " escaped the specimen at (" + fmt("%.5g", x[i].x()) + ", " +
+                    fmt("%.5g", x[i].y()) + ", " + fmt("%.5g", x[i].z()) + ") m, radial distance " + fmt("%.5g", rho) +
+                    " m > " + fmt("%.5g", limit) + " m: the membrane let it through (time step, membrane stiffness or ball size)");
+      }
+    }
+  }
+
+  // ------------------------------------------------------------------ bookkeeping
+  void add_row(const HistoryRow& row) {
+    record_.history.push_back(row);
+    csv_->append(row);
+  }
+
+  void note(const std::string& line) {
+    record_.notes.push_back(line);
+    if (!options_.quiet) std::fprintf(stderr, "triaxial: %s\n", line.c_str());
+  }
+
+  // Polled at the top of every step: signals, the test stop, checkpoints and progress.
+  bool poll() {
+    ++polls_;
+    if (StopSignalGuard::stop_requested()) {
+      note("signal " + std::to_string(StopSignalGuard::signal_number()) + " received");
+      return false;
+    }
+    if (options_.stop_after_steps >= 0 && sys_->step_count() - origin_step_ >= options_.stop_after_steps) return false;
+    if (polls_ % 100 != 0) return true;
+    if (case_.output.checkpoint_interval > 0.0 && seconds_since(last_checkpoint_) >= case_.output.checkpoint_interval) checkpoint();
+    if (!options_.quiet && case_.output.progress_interval > 0.0 && seconds_since(last_progress_) >= case_.output.progress_interval) progress();
+    return true;
+  }
+
+  void progress() {
+    const double elapsed = seconds_since(last_progress_);
+    const double rate = (sys_->step_count() - progress_step_) / std::max(elapsed, 1e-9);
+    std::string line = std::string("[") + stage_name(st_.stage) + "] step " + std::to_string(sys_->step_count());
+    if (st_.stage == TriaxialStage::shear) {
+      const double strain = dem::axial_strain(st_.H0, top_z() - bottom_z());
+      const double q = record_.history.empty() ? nan : record_.history.back().q;
+      const double strain_rate = (strain - progress_strain_) / std::max(elapsed, 1e-9);
+      const double left = strain_rate > 0 ? (case_.test.final_axial_strain - strain) / strain_rate : nan;
+      line += "  eps_a " + fmt("%.2f", 100 * strain) + " %  q " + fmt("%.1f", q / 1e3) + " kPa";
+      line += "  " + fmt("%.0f", rate) + " steps/s  left ~" + fmt("%.0f", left) + " s";
+      progress_strain_ = strain;
+    } else {
+      const HistoryRow& last = record_.history.back();
+      line += "  unbalanced " + fmt("%.3g", last.unbalanced_ratio) + "  porosity " + fmt("%.4f", last.porosity) + "  " +
+              fmt("%.0f", rate) + " steps/s";
+    }
+    std::fprintf(stderr, "%s\n", line.c_str());
+    last_progress_ = Clock::now();
+    progress_step_ = sys_->step_count();
+  }
+
+  void checkpoint() {
+    write_triaxial_checkpoint(options_.out_dir / checkpoint_file_name, {sys_->get_state(), st_, record_});
+    last_checkpoint_ = Clock::now();
+  }
+
+  TriaxialSummary interrupted() {
+    checkpoint();
+    write_triaxial_files(options_.out_dir, record_);
+    note("interrupted at step " + std::to_string(sys_->step_count()) + "; continue with: flexmem triaxial --resume " +
+         options_.out_dir.string());
+    return summary(false);
+  }
+
+  TriaxialSummary summary(bool finished) const {
+    TriaxialSummary s;
+    s.finished = finished;
+    s.stage = stage_name(st_.stage);
+    s.steps = sys_->step_count();
+    s.particles = st_.specimen;
+    s.membrane_balls = st_.membrane_count;
+    s.time_step = st_.dt;
+    s.wall_seconds = seconds_since(start_time_);
+    const std::int64_t steps_here = sys_->step_count() - (origin_step_ >= 0 ? origin_step_ : sys_->step_count());
+    s.particle_steps_per_second = steps_here * static_cast<double>(sys_->particles().size()) / std::max(s.wall_seconds, 1e-9);
+    s.consolidated_porosity = st_.consolidated_porosity;
+    s.consolidated_coordination = st_.consolidated_coordination;
+    for (const HistoryRow& r : record_.history) {
+      if (r.stage != TriaxialStage::shear && r.stage != TriaxialStage::done) continue;
+      s.final_axial_strain = r.axial_strain;
+      s.final_q = r.q;
+      s.final_volumetric_strain = r.volumetric_strain;
+      s.peak_q = std::max(s.peak_q, r.q);
+    }
+    s.notes = record_.notes;
+    return s;
+  }
+
+  TriaxialCase case_;
+  TriaxialOptions options_;
+  std::unique_ptr<dem::DemSystem> sys_;
+  TriaxialDriverState st_;
+  TriaxialRecord record_;
+  std::unique_ptr<HistoryCsv> csv_;
+  Clock::time_point start_time_, last_checkpoint_, last_progress_;
+  std::int64_t progress_step_ = 0, origin_step_ = -1, polls_ = 0;
+  double progress_strain_ = 0.0;
+};
+
+}  // namespace
+
+TriaxialSummary run_triaxial(const TriaxialCase& c, const TriaxialOptions& options) {
+  Run run(c, options);
+  return run.execute();
+}
+
+TriaxialSummary resume_triaxial(const std::filesystem::path& dir, const TriaxialOptions& options) {
+  if (!std::filesystem::exists(dir / checkpoint_file_name)) {
+    throw Error("--resume " + dir.string() + ": no " + std::string(checkpoint_file_name) + " there (was it a flexmem triaxial output folder?)");
+  }
+  Run run(dir, options);
+  return run.execute();
+}
+
+}  // namespace flexmem::coupling

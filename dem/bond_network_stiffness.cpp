@@ -1,0 +1,139 @@
+#include "dem/bond_network_stiffness.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "meshes/error.hpp"
+
+namespace flexmem::dem {
+namespace {
+
+using Matrix12 = Eigen::Matrix<double, 12, 12>;
+
+void check(const meshes::SurfaceMesh& mesh, const BondNetworkParameters& p, std::size_t frames) {
+  std::ostringstream msg;
+  if (!(p.normal_stiffness > 0.0) || !std::isfinite(p.normal_stiffness)) {
+    msg << "normal_stiffness = " << p.normal_stiffness << " N/m must be > 0";
+  } else if (!(p.shear_stiffness >= 0.0) || !std::isfinite(p.shear_stiffness)) {
+    msg << "shear_stiffness = " << p.shear_stiffness << " N/m must be >= 0 (Poisson ratio <= 1/3)";
+  } else if (!(p.boundary_bond_factor > 0.0 && p.boundary_bond_factor <= 1.0)) {
+    msg << "boundary_bond_factor = " << p.boundary_bond_factor << " must be in (0, 1]";
+  } else if (frames != mesh.nodes.size()) {
+    msg << "bond network: " << frames << " node frames for " << mesh.nodes.size() << " nodes";
+  } else {
+    return;
+  }
+  throw Error(msg.str());
+}
+
+Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// delta = G q for q = [u_i, w_i, u_j, w_j] (global): normal row and shear rows.
+void bond_operators(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, Eigen::Matrix<double, 1, 12>& Gn,
+                    Eigen::Matrix<double, 3, 12>& Gs) {
+  const Eigen::Vector3d d = xj - xi;
+  const double L = d.norm();
+  const Eigen::Vector3d n = d / L;
+  const double arm = 0.5 * L;  // contact point at the middle of the centre line
+  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
+  const Eigen::Matrix3d N = cross_matrix(n);  // -(w x n) = n x w = N w
+  Gn.setZero();
+  Gn.segment<3>(0) = -n.transpose();
+  Gn.segment<3>(6) = n.transpose();
+  Gs.block<3, 3>(0, 0) = -P;
+  Gs.block<3, 3>(0, 3) = arm * N;
+  Gs.block<3, 3>(0, 6) = P;
+  Gs.block<3, 3>(0, 9) = arm * N;
+}
+
+}  // namespace
+
+Eigen::SparseMatrix<double> bond_network_stiffness(const meshes::SurfaceMesh& mesh, const BondNetworkParameters& p,
+                                                   const std::vector<Eigen::Matrix3d>& frames) {
+  check(mesh, p, frames.size());
+  const int b = ball_dofs_per_node;
+  // Compressed column storage with 6 x 6 blocks on the edge graph (see fem/block_sparse.hpp
+  // for the same layout; dem may not include fem).
+  const std::vector<meshes::Edge> edges = meshes::unique_edges(mesh);
+  std::vector<std::vector<int>> cols(mesh.nodes.size());
+  for (const meshes::Edge& e : edges) {
+    cols[e.nodes[0]].push_back(e.nodes[1]);
+    cols[e.nodes[1]].push_back(e.nodes[0]);
+  }
+  for (auto& c : cols) std::sort(c.begin(), c.end());
+  std::vector<long long> base(cols.size() + 1, 0);
+  for (std::size_t j = 0; j < cols.size(); ++j) {
+    cols[j].insert(std::lower_bound(cols[j].begin(), cols[j].end(), static_cast<int>(j)), static_cast<int>(j));
+    base[j + 1] = base[j] + static_cast<long long>(b * b) * static_cast<long long>(cols[j].size());
+  }
+  if (base.back() > std::numeric_limits<int>::max()) throw Error("ball network too large for 32-bit indices");
+  std::vector<double> values(static_cast<std::size_t>(base.back()), 0.0);
+  auto add = [&](int i, int j, const Eigen::Matrix<double, 6, 6>& M) {
+    const auto& col = cols[j];
+    const long long pos = std::lower_bound(col.begin(), col.end(), i) - col.begin();
+    const long long m = static_cast<long long>(col.size());
+    for (int c = 0; c < b; ++c) {
+      double* v = values.data() + base[j] + c * m * b + pos * b;
+      for (int r = 0; r < b; ++r) v[r] += M(r, c);
+    }
+  };
+  Eigen::Matrix<double, 1, 12> Gn;
+  Eigen::Matrix<double, 3, 12> Gs;
+  for (const meshes::Edge& e : edges) {
+    const int i = e.nodes[0], j = e.nodes[1];
+    const double factor = e.on_boundary() ? p.boundary_bond_factor : 1.0;
+    bond_operators(mesh.nodes[i], mesh.nodes[j], Gn, Gs);
+    // Node frames: global q = T q_frame with T = diag(Q_i, Q_i, Q_j, Q_j).
+    for (int k = 0; k < 2; ++k) {
+      Gn.segment<3>(3 * k) = Gn.segment<3>(3 * k) * frames[i];
+      Gn.segment<3>(6 + 3 * k) = Gn.segment<3>(6 + 3 * k) * frames[j];
+      Gs.block<3, 3>(0, 3 * k) = Gs.block<3, 3>(0, 3 * k) * frames[i];
+      Gs.block<3, 3>(0, 6 + 3 * k) = Gs.block<3, 3>(0, 6 + 3 * k) * frames[j];
+    }
+    const Matrix12 k = factor * (p.normal_stiffness * Gn.transpose() * Gn + p.shear_stiffness * Gs.transpose() * Gs);
+    add(i, i, k.block<6, 6>(0, 0));
+    add(j, i, k.block<6, 6>(6, 0));
+    add(i, j, k.block<6, 6>(0, 6));
+    add(j, j, k.block<6, 6>(6, 6));
+  }
+  const int n = static_cast<int>(cols.size()) * b;
+  std::vector<int> outer(static_cast<std::size_t>(n) + 1), inner(values.size());
+  for (std::size_t j = 0; j < cols.size(); ++j) {
+    const int m = static_cast<int>(cols[j].size());
+    for (int c = 0; c < b; ++c) {
+      const long long start = base[j] + static_cast<long long>(c) * m * b;
+      outer[j * b + c] = static_cast<int>(start);
+      for (int q = 0; q < m; ++q)
+        for (int r = 0; r < b; ++r) inner[start + q * b + r] = cols[j][q] * b + r;
+    }
+  }
+  outer[n] = static_cast<int>(values.size());
+  return Eigen::Map<const Eigen::SparseMatrix<double>>(n, n, static_cast<int>(values.size()), outer.data(),
+                                                       inner.data(), values.data());
+}
+
+double bond_network_energy(const meshes::SurfaceMesh& mesh, const BondNetworkParameters& p,
+                           const std::vector<Eigen::Vector3d>& u, const std::vector<Eigen::Vector3d>& w) {
+  double energy = 0.0;
+  for (const meshes::Edge& e : meshes::unique_edges(mesh)) {
+    const int i = e.nodes[0], j = e.nodes[1];
+    const Eigen::Vector3d d = mesh.nodes[j] - mesh.nodes[i];
+    const double L = d.norm();
+    const Eigen::Vector3d n = d / L;
+    const Eigen::Vector3d delta = (u[j] - u[i]) - (0.5 * L * (w[i] + w[j])).cross(n);
+    const double dn = n.dot(delta);
+    const Eigen::Vector3d ds = delta - dn * n;
+    const double factor = e.on_boundary() ? p.boundary_bond_factor : 1.0;
+    energy += factor * 0.5 * (p.normal_stiffness * dn * dn + p.shear_stiffness * ds.squaredNorm());  // Eq. 3
+  }
+  return energy;
+}
+
+}  // namespace flexmem::dem

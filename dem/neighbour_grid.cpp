@@ -1,0 +1,119 @@
+#include "dem/neighbour_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "dem/validate_value.hpp"
+
+namespace flexmem::dem {
+
+bool PairExclusions::excluded(int i, int j) const {
+  if (row_start.empty()) return false;
+  const auto b = partner.begin() + row_start[i], e = partner.begin() + row_start[i + 1];
+  return b != e && std::binary_search(b, e, j);
+}
+
+namespace {
+
+struct Grid {
+  Eigen::Vector3d lo;
+  double inv_cell = 0.0;
+  std::array<int, 3> dims{1, 1, 1};
+  std::vector<int> cell_start;  // size cells + 1
+  std::vector<int> members;     // particle ids, ascending within a cell
+  std::vector<int> cell_of;     // per particle
+  int index(int x, int y, int z) const { return x + dims[0] * (y + dims[1] * z); }
+};
+
+Grid make_grid(std::span<const Eigen::Vector3d> x, double cell) {
+  Grid g;
+  const int n = static_cast<int>(x.size());
+  Eigen::Vector3d lo = x[0], hi = x[0];
+  for (const auto& p : x) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  // Cap the cell count near 4 n so sparse clouds do not allocate huge grids.
+  const double max_cells = std::max(64.0, 4.0 * n);
+  for (;;) {
+    double total = 1.0;
+    for (int d = 0; d < 3; ++d) total *= std::floor((hi[d] - lo[d]) / cell) + 1.0;
+    if (total <= max_cells) break;
+    cell *= 1.25;
+  }
+  g.lo = lo;
+  g.inv_cell = 1.0 / cell;
+  for (int d = 0; d < 3; ++d) g.dims[d] = static_cast<int>(std::floor((hi[d] - lo[d]) / cell)) + 1;
+  const int cells = g.dims[0] * g.dims[1] * g.dims[2];
+  g.cell_of.resize(n);
+  g.cell_start.assign(cells + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    std::array<int, 3> c;
+    for (int d = 0; d < 3; ++d)
+      c[d] = std::min(g.dims[d] - 1, static_cast<int>((x[i][d] - lo[d]) * g.inv_cell));
+    g.cell_of[i] = g.index(c[0], c[1], c[2]);
+    ++g.cell_start[g.cell_of[i] + 1];
+  }
+  for (int c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
+  g.members.resize(n);
+  std::vector<int> fill(g.cell_start.begin(), g.cell_start.end() - 1);
+  for (int i = 0; i < n; ++i) g.members[fill[g.cell_of[i]]++] = i;  // ascending ids per cell
+  return g;
+}
+
+}  // namespace
+
+NeighbourList build_neighbour_list(std::span<const Eigen::Vector3d> x, std::span<const double> r,
+                                   double skin, const PairExclusions& ex, int threads) {
+  if (!std::isfinite(skin) || skin < 0.0) reject("neighbour list", "skin", skin, "m", "finite and >= 0");
+  NeighbourList list;
+  const int n = static_cast<int>(x.size());
+  list.row_start.assign(n + 1, 0);
+  if (n == 0) return list;
+  const double rmax = *std::max_element(r.begin(), r.end());
+  const double cell = std::max(2.0 * rmax + skin, 1e-300);
+  const Grid g = make_grid(x, cell);
+  const bool has_ex = !ex.row_start.empty();
+  threads = std::max(1, threads);
+
+  constexpr int block = 512;
+  const int blocks = (n + block - 1) / block;
+  std::vector<std::vector<int>> part(blocks);
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+  for (int b = 0; b < blocks; ++b) {
+    std::vector<int>& out = part[b];
+    out.reserve(static_cast<std::size_t>(block) * 8);
+    const int i_end = std::min(n, (b + 1) * block);
+    for (int i = b * block; i < i_end; ++i) {
+      const int c = g.cell_of[i];
+      const int cx = c % g.dims[0], cy = (c / g.dims[0]) % g.dims[1], cz = c / (g.dims[0] * g.dims[1]);
+      const std::size_t row_begin = out.size();
+      for (int z = std::max(0, cz - 1); z <= std::min(g.dims[2] - 1, cz + 1); ++z)
+        for (int y = std::max(0, cy - 1); y <= std::min(g.dims[1] - 1, cy + 1); ++y)
+          for (int xx = std::max(0, cx - 1); xx <= std::min(g.dims[0] - 1, cx + 1); ++xx) {
+            const int cc = g.index(xx, y, z);
+            for (int m = g.cell_start[cc]; m < g.cell_start[cc + 1]; ++m) {
+              const int j = g.members[m];
+              if (j <= i) continue;
+              const double cut = r[i] + r[j] + skin;
+              if ((x[i] - x[j]).squaredNorm() >= cut * cut) continue;
+              if (has_ex && ex.excluded(i, j)) continue;
+              out.push_back(j);
+            }
+          }
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_begin), out.end());
+      list.row_start[i + 1] = static_cast<int>(out.size() - row_begin);
+    }
+  }
+  for (int i = 0; i < n; ++i) list.row_start[i + 1] += list.row_start[i];
+  list.partner.resize(list.row_start[n]);
+  std::size_t at = 0;
+  for (const auto& p : part) {
+    std::copy(p.begin(), p.end(), list.partner.begin() + static_cast<std::ptrdiff_t>(at));
+    at += p.size();
+  }
+  return list;
+}
+
+}  // namespace flexmem::dem

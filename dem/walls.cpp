@@ -1,0 +1,56 @@
+#include "dem/walls.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dem/validate_value.hpp"
+
+namespace flexmem::dem {
+namespace {
+
+void validate_unit(const std::string& what, const char* name, const Eigen::Vector3d& v) {
+  if (!v.allFinite() || std::abs(v.norm() - 1.0) > 1e-12)
+    reject(what, name, v.norm(), "(length)", "a finite unit vector (length 1 within 1e-12)");
+}
+
+void validate_servo(const Servo& s, const std::string& what) {
+  require_non_negative(what, "servo.target_stress", s.target_stress, "Pa");
+  if (!std::isfinite(s.relaxation) || !(s.relaxation > 0.0 && s.relaxation <= 1.0))
+    reject(what, "servo.relaxation", s.relaxation, "", "in (0, 1] (stability bound of the gain)");
+  require_positive(what, "servo.max_velocity", s.max_velocity, "m/s");
+}
+
+}  // namespace
+
+void validate(const PlaneWall& w, const std::string& what) {
+  validate_unit(what, "normal", w.normal);
+  if (!w.point.allFinite() || !w.velocity.allFinite())
+    throw Error(what + ": point and velocity must be finite");
+  require_positive(what, "area", w.area, "m^2");
+  validate_servo(w.servo, what);
+}
+
+void validate(const CylinderWall& w, const std::string& what) {
+  validate_unit(what, "axis", w.axis);
+  if (!w.axis_point.allFinite()) throw Error(what + ": axis_point must be finite");
+  require_positive(what, "radius", w.radius, "m");
+  require_positive(what, "height", w.height, "m");
+  if (!std::isfinite(w.radial_velocity))
+    reject(what, "radial_velocity", w.radial_velocity, "m/s", "finite");
+  validate_servo(w.servo, what);
+}
+
+double servo_speed(const Servo& s, const WallLoad& load, double area, double dt) {
+  const double error = s.target_stress - load.stress;  // > 0: push further into the particles
+  double speed = 0.0;
+  if (load.stiffness > 0.0) {
+    // Gain bound: one step changes the stress by relaxation * error (quasi-static estimate).
+    const double gain = s.relaxation * area / (load.stiffness * dt);
+    speed = gain * error;
+  } else {
+    speed = error > 0.0 ? s.max_velocity : (error < 0.0 ? -s.max_velocity : 0.0);
+  }
+  return std::clamp(speed, -s.max_velocity, s.max_velocity);
+}
+
+}  // namespace flexmem::dem

@@ -1,0 +1,31 @@
+#pragma once
+// Symmetric sparse matrix with dense b x b node blocks on a known node graph, assembled
+// straight into compressed storage (no triplet list: a 70k-node ball network would need
+// ~30 M triplets).
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <vector>
+
+namespace flexmem::fem {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;  // column-major, int indices
+
+class BlockSparseBuilder {
+ public:
+  // adjacency[i] = sorted neighbours of node i (without i); block = dofs per node.
+  BlockSparseBuilder(const std::vector<std::vector<int>>& adjacency, int block);
+
+  // Adds M (block x block) to the block (row node i, column node j); i, j must be neighbours or equal.
+  void add(int i, int j, const Eigen::MatrixXd& M);
+
+  SparseMatrix build() const;
+  int block() const { return block_; }
+
+ private:
+  int block_;
+  std::vector<std::vector<int>> columns_;  // sorted row nodes of each column node (incl. itself)
+  std::vector<long long> base_;             // first value index of each column node
+  std::vector<double> values_;
+};
+
+}  // namespace flexmem::fem

@@ -1,0 +1,50 @@
+#pragma once
+// Sparse symmetric positive-definite solve with CHOLMOD (supernodal Cholesky through
+// Eigen's CholmodSupport), plus the static solve with prescribed dofs that both membrane
+// models use (the ball-network matrix from dem/ goes through the same path).
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "fem/block_sparse.hpp"
+#include "fem/dirichlet.hpp"
+
+namespace flexmem::fem {
+
+// Fill-reducing ordering. nested_dissection (METIS on the graph) is the fast one for surface
+// meshes; automatic lets CHOLMOD try AMD and METIS and keep the better (slower analysis).
+enum class Ordering { automatic, amd, metis };
+
+class CholeskySolver {
+ public:
+  explicit CholeskySolver(Ordering ordering = Ordering::metis);
+  ~CholeskySolver();
+  CholeskySolver(const CholeskySolver&) = delete;
+  CholeskySolver& operator=(const CholeskySolver&) = delete;
+
+  // Throws flexmem::Error if K is not positive definite (an unrestrained mechanism).
+  void factorize(const SparseMatrix& stiffness);
+  double analyse_seconds() const { return analyse_seconds_; }
+  double factorize_seconds() const { return factorize_seconds_; }
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double analyse_seconds_ = 0.0, factorize_seconds_ = 0.0;
+};
+
+struct StaticSolution {
+  Eigen::VectorXd displacements;    // all dofs, prescribed ones at their values
+  std::vector<int> prescribed_dofs;
+  Eigen::VectorXd reactions;        // at prescribed_dofs
+  double residual = 0.0;            // ||K_ff u_f - f_f|| / ||f_f||
+  double analyse_seconds = 0.0, factorize_seconds = 0.0, solve_seconds = 0.0;
+};
+
+// K u = f (K symmetric, full storage) with the prescribed dofs eliminated exactly.
+StaticSolution solve_static(const SparseMatrix& stiffness, const Eigen::VectorXd& load,
+                            const std::vector<PrescribedDof>& prescribed,
+                            Ordering ordering = Ordering::metis);
+
+}  // namespace flexmem::fem

@@ -1,0 +1,111 @@
+// Bonded pair: normal mode sqrt(2 Kn / m), shear modes sqrt(7 Ks / m) (free spin) and
+// sqrt(2 Ks / m) (rotation fixed); tension carried, strengths break the bond.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+
+#include "dem_engine_fixtures.hpp"
+
+using namespace flexmem::dem;
+using namespace flexmem::dem::testing;
+
+namespace {
+
+// Period from the zero crossings (upward) of a signal sampled every step.
+double measured_period(DemSystem& sys, double dt, int steps, const std::function<double(const DemSystem&)>& signal) {
+  double last = signal(sys), first_cross = -1.0, last_cross = -1.0;
+  int crossings = 0;
+  for (int s = 0; s < steps; ++s) {
+    sys.step(dt);
+    const double now = signal(sys);
+    if (last < 0.0 && now >= 0.0) {
+      const double t = sys.time() - dt * now / (now - last);  // linear interpolation
+      if (first_cross < 0.0) first_cross = t; else ++crossings;
+      last_cross = t;
+    }
+    last = now;
+  }
+  REQUIRE(crossings >= 3);
+  return (last_cross - first_cross) / crossings;
+}
+
+struct Pair {
+  DemSystem sys;
+  double m;
+};
+
+Pair bonded_pair(double kn, double ks, const Eigen::Vector3d& v_rel) {
+  const double r = 1e-3;
+  DemSystem sys = make_system(elastic_law(1e5));
+  sys.add_particle({0, 0, 0}, r, 0, 0.5 * v_rel);
+  sys.add_particle({-2 * r, 0, 0}, r, 0, -0.5 * v_rel);  // i = 0 at +x of j = 1
+  BondParams bp;
+  bp.normal_stiffness = kn;
+  bp.shear_stiffness = ks;
+  const std::array<std::array<int, 2>, 1> e{{{0, 1}}};
+  sys.add_bonds(e, sys.add_bond_params(bp));
+  return {std::move(sys), sphere_mass(r, 2500.0)};
+}
+
+}  // namespace
+
+TEST_CASE("bonded pair: normal oscillation at sqrt(2 Kn / m)", "[dem][bond]") {
+  const double kn = 2e4;
+  Pair p = bonded_pair(kn, 0.0, {1e-3, 0, 0});
+  const double w = std::sqrt(2.0 * kn / p.m);
+  const double dt = 2e-3 / w;
+  const double T = measured_period(p.sys, dt, static_cast<int>(5 * 2 * M_PI / w / dt),
+                                   [](const DemSystem& s) { return s.particles().velocity[0].x(); });
+  CHECK(T == Approx(2 * M_PI / w).epsilon(1e-4));
+  // the bond carries tension: the pair never separates beyond the amplitude v/(2w) * 2
+  const double L = (p.sys.particles().position[0] - p.sys.particles().position[1]).norm();
+  CHECK(std::abs(L - 2e-3) <= 1e-3 / w * 1.001);
+}
+
+TEST_CASE("bonded pair: shear modes sqrt(7 Ks / m) with spin and sqrt(2 Ks / m) without", "[dem][bond]") {
+  const double ks = 1e4;
+  {
+    // du/dt = dv_t - r (w_i + w_j); Fs = -Ks us on i; I w' = r Ks us on both:
+    // us'' = -2 Ks us (1/m + r^2/I) = -7 Ks us / m for solid spheres (I = 0.4 m r^2).
+    Pair p = bonded_pair(1e5, ks, {0, 1e-3, 0});
+    const double w = std::sqrt(7.0 * ks / p.m);
+    const double dt = 2e-3 / w;
+    const double T = measured_period(p.sys, dt, static_cast<int>(5 * 2 * M_PI / w / dt),
+                                     [](const DemSystem& s) { return s.bonds()[0].shear.y(); });
+    CHECK(T == Approx(2 * M_PI / w).epsilon(2e-4));
+  }
+  {
+    Pair p = bonded_pair(1e5, ks, {0, 1e-3, 0});
+    for (int i = 0; i < 2; ++i) p.sys.particles().fixity[i] = fix_rotation;  // prescribed spin 0
+    const double w = std::sqrt(2.0 * ks / p.m);
+    const double dt = 2e-3 / w;
+    const double T = measured_period(p.sys, dt, static_cast<int>(5 * 2 * M_PI / w / dt),
+                                     [](const DemSystem& s) { return s.bonds()[0].shear.y(); });
+    CHECK(T == Approx(2 * M_PI / w).epsilon(2e-4));
+    CHECK(p.sys.particles().angular_velocity[0].norm() == 0.0);
+  }
+}
+
+TEST_CASE("bond strength: a bond pulled beyond its normal strength breaks and carries nothing", "[dem][bond]") {
+  const double r = 1e-3, kn = 1e4;
+  DemSystem sys = make_system(elastic_law(1e5));
+  sys.add_particle({0, 0, 0}, r, 0, {0.05, 0, 0});
+  sys.add_particle({-2 * r, 0, 0}, r, 0, {-0.05, 0, 0});
+  BondParams bp;
+  bp.normal_stiffness = kn;
+  bp.normal_strength = kn * 1e-5;  // breaks at 10 um extension
+  const std::array<std::array<int, 2>, 1> e{{{0, 1}}};
+  sys.add_bonds(e, sys.add_bond_params(bp));
+  const double dt = 1e-6;
+  double max_tension = 0.0;
+  while (!sys.bonds()[0].broken && sys.time() < 1e-2) {
+    sys.step(dt);
+    if (!sys.bonds()[0].broken) max_tension = std::max(max_tension, sys.bond_views()[0].normal_force);
+  }
+  REQUIRE(sys.bonds()[0].broken);
+  CHECK(max_tension <= bp.normal_strength);
+  CHECK(max_tension > 0.9 * bp.normal_strength);
+  const double v = sys.particles().velocity[0].x();
+  sys.run(100, dt);
+  CHECK(sys.particles().velocity[0].x() == v);  // free flight
+}
