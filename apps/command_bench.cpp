@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 
@@ -30,9 +31,16 @@ void run_bench(const BenchOptions& o) {
   sys.compute_forces();
   std::printf("step 0: particles %d pair_contacts %d wall_contacts %d kinetic_energy %.6e J\n", n,
               sys.pair_contact_count(), sys.wall_contact_count(), sys.kinetic_energy());
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
+  const double c0 = cpu_now();
   const auto t0 = std::chrono::steady_clock::now();
   sys.run(steps, coupling::bench_time_step);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = cpu_now() - c0;
   const dem::EnergyBook e = sys.energy();
   double zmin = 1e300;
   for (const auto& x : sys.particles().position) zmin = std::min(zmin, x.z());
@@ -42,9 +50,9 @@ void run_bench(const BenchOptions& o) {
               "(translation %.6e, rotation %.6e) zmin %.6e m\n",
               steps, n, sys.pair_contact_count(), sys.wall_contact_count(), e.kinetic(),
               e.kinetic_translation, e.kinetic_rotation, zmin);
-  std::printf("threads %d loop_time %.3f s particle_steps_per_s %.4g neighbour_builds %d "
+  std::printf("threads %d loop_time %.3f s cpu_time %.3f s particle_steps_per_s %.4g neighbour_builds %d "
               "peak_rss %.1f MiB (%.0f B/particle)\n",
-              sys.threads(), wall, double(n) * steps / wall, sys.neighbour_builds(),
+              sys.threads(), wall, cpu, double(n) * steps / wall, sys.neighbour_builds(),
               ru.ru_maxrss / 1024.0, ru.ru_maxrss * 1024.0 / n);
 }
 

@@ -19,6 +19,7 @@ struct TriaxialCommandOptions {
   std::string resume;
   bool quick = false, print_case = false, no_plots = false, quiet = false;
   long long stop_after_steps = -1;
+  int threads = -1;
 };
 
 // scripts/plot_triaxial.py next to the working directory or above the executable (build trees).
@@ -49,9 +50,9 @@ void make_figures(const std::filesystem::path& dir) {
 
 void print_summary(const coupling::TriaxialSummary& s, const std::filesystem::path& dir) {
   if (!s.finished) {
-    std::printf("interrupted in stage %s at step %lld; continue with: flexmem triaxial --resume %s\n", s.stage.c_str(),
-                static_cast<long long>(s.steps), dir.c_str());
-    return;
+    // Exit code 1 so scripts notice; everything is kept for --resume.
+    throw Error("interrupted in stage " + s.stage + " at step " + std::to_string(s.steps) +
+                "; continue with: flexmem triaxial --resume " + dir.string());
   }
   std::printf("triaxial run finished: %s\n", dir.c_str());
   std::printf("  particles %lld, membrane balls %lld, steps %lld, time step %.4g s\n", static_cast<long long>(s.particles),
@@ -67,7 +68,7 @@ void run(const TriaxialCommandOptions& o) {
   options.quiet = o.quiet;
   options.stop_after_steps = o.stop_after_steps;
   if (!o.resume.empty()) {
-    if (!o.case_file.empty() || o.quick) throw flexmem::Error("--resume continues a run as it was started: give no CASE.toml or --quick with it");
+    if (!o.case_file.empty() || o.quick) throw Error("--resume continues a run as it was started: give no CASE.toml or --quick with it");
     const auto summary = coupling::resume_triaxial(o.resume, options);
     print_summary(summary, o.resume);
     if (summary.finished && !o.no_plots) make_figures(o.resume);
@@ -75,6 +76,7 @@ void run(const TriaxialCommandOptions& o) {
   }
   coupling::TriaxialCase c = o.case_file.empty() ? coupling::default_triaxial_case() : coupling::read_triaxial_case(o.case_file);
   if (o.quick) c = coupling::quick_variant(c);
+  if (o.threads >= 0) c.run.threads = o.threads;  // results do not depend on it
   coupling::validate(c);
   if (o.print_case) {
     std::fputs(coupling::to_toml(c).c_str(), stdout);
@@ -102,6 +104,7 @@ void add_triaxial_command(CLI::App& app) {
   cmd->add_flag("--print-case", o->print_case, "print the resolved case (every key) as TOML and exit");
   cmd->add_flag("--no-plots", o->no_plots, "do not run scripts/plot_triaxial.py at the end");
   cmd->add_flag("--quiet,-q", o->quiet, "no progress lines");
+  cmd->add_option("--threads", o->threads, "OpenMP threads (overrides run.threads; 0 = all)")->check(CLI::Range(0, 1024));
   cmd->add_option("--stop-after-steps", o->stop_after_steps, "testing: checkpoint and stop after this many steps")
       ->group("");  // hidden
   cmd->callback([o] { run(*o); });

@@ -72,6 +72,8 @@ class Run {
     csv_ = std::make_unique<HistoryCsv>(options_.out_dir / "history.csv", record_.history);
     start_time_ = last_checkpoint_ = last_progress_ = Clock::now();
     progress_step_ = origin_step_ = sys_->step_count();
+    stage_builds_ = sys_->neighbour_builds();
+    stage_clock_ = Clock::now();
     progress_strain_ = 0.0;
     try {
       while (st_.stage != TriaxialStage::done) {
@@ -118,6 +120,7 @@ class Run {
     set_specimen_friction(s.consolidation_friction);
     sys_->set_contact(st_.mat_platen, st_.mat_specimen, wall_contact(case_.walls.platen_friction));
     sys_->set_contact(st_.mat_cylinder, st_.mat_specimen, wall_contact(case_.walls.cylinder_friction));
+    if (ball()) add_membrane_material();
 
     // Random sequential addition at reduced radii (solid fraction <= 0.25), then radius expansion.
     dem::SeededRandom rng(static_cast<std::uint64_t>(case_.run.seed));
@@ -319,17 +322,43 @@ class Run {
     return true;
   }
 
+  // Membrane material and its contacts exist from the start: the membrane balls join later by
+  // editing the state (see install_membrane).
+  void add_membrane_material() {
+    const MembraneParameters& mp = case_.membrane;
+    dem::Material membrane;
+    membrane.density = mp.density;
+    membrane.local_damping = mp.local_damping;
+    st_.mat_membrane = sys_->add_material(membrane);
+    dem::LinearContactParams touch;
+    touch.normal_stiffness = mp.contact_normal_stiffness;
+    touch.shear_stiffness = mp.contact_shear_stiffness;
+    touch.friction = mp.contact_friction;
+    touch.normal_damping_ratio = touch.shear_damping_ratio = mp.contact_damping_ratio;
+    sys_->set_contact(st_.mat_membrane, st_.mat_specimen, touch);
+    dem::LinearContactParams self;  // non-bonded membrane balls (wrinkles): as soft as the bonds
+    self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    sys_->set_contact(st_.mat_membrane, st_.mat_membrane, self);
+    dem::LinearContactParams off;
+    off.normal_stiffness = off_stiffness;
+    sys_->set_contact(st_.mat_membrane, st_.mat_platen, off);
+    sys_->set_contact(st_.mat_membrane, st_.mat_cylinder, off);
+  }
+
   void install_membrane() {
     const MembraneParameters& mp = case_.membrane;
-    dem::Particles& p = sys_->particles();
-    for (int i = 0; i < st_.specimen; ++i) {
-      p.velocity[i].setZero();
-      p.angular_velocity[i].setZero();
+    {
+      dem::Particles& p = sys_->particles();
+      for (int i = 0; i < st_.specimen; ++i) {
+        p.velocity[i].setZero();
+        p.angular_velocity[i].setZero();
+      }
+      dem::CylinderWall& cyl = sys_->cylinder_wall(st_.cylinder);
+      cyl.servo.enabled = false;
+      cyl.radial_velocity = 0.0;
+      cyl.enabled = false;
     }
-    dem::CylinderWall& cyl = sys_->cylinder_wall(st_.cylinder);
-    cyl.servo.enabled = false;
-    cyl.radial_velocity = 0.0;
-    cyl.enabled = false;
 
     // Hex membrane at R_wall + gap r, its platen rings on the platens, extending beyond them.
     const double r_req = membrane_ball_radius(case_);  // from the nominal geometry (case file)
@@ -354,6 +383,7 @@ class Run {
     bond.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
     bond.normal_damping_ratio = bond.shear_damping_ratio = mp.damping_ratio;
     const double dt_specimen = sys_->critical_time_step();
+    st_.specimen_critical_dt = dt_specimen;
     const double m = 4.0 / 3.0 * M_PI * std::pow(hex.ball_radius, 3) * mp.density;
     // Bound of a membrane ball's diagonal stiffness: six bonds and three specimen contacts.
     const double kt = 6.0 * std::max(bond.normal_stiffness, bond.shear_stiffness) +
@@ -364,38 +394,34 @@ class Run {
       scale = std::max(scale, dt_specimen * dt_specimen * kt / (2.0 * m));
       if (kr > 0.0) scale = std::max(scale, dt_specimen * dt_specimen * kr / (0.8 * m));
     }
-    st_.membrane_density_scale = scale;
-    dem::Material membrane;
-    membrane.density = mp.density;
-    membrane.density_scale = scale;
-    membrane.local_damping = mp.local_damping;
-    st_.mat_membrane = sys_->add_material(membrane);
-    dem::LinearContactParams touch;
-    touch.normal_stiffness = mp.contact_normal_stiffness;
-    touch.shear_stiffness = mp.contact_shear_stiffness;
-    touch.friction = mp.contact_friction;
-    touch.normal_damping_ratio = touch.shear_damping_ratio = mp.contact_damping_ratio;
-    sys_->set_contact(st_.mat_membrane, st_.mat_specimen, touch);
-    dem::LinearContactParams self;  // non-bonded membrane balls (wrinkles): as soft as the bonds
-    self.normal_stiffness = bond.normal_stiffness;
-    self.shear_stiffness = bond.shear_stiffness;
-    sys_->set_contact(st_.mat_membrane, st_.mat_membrane, self);
-    dem::LinearContactParams off;
-    off.normal_stiffness = off_stiffness;
-    sys_->set_contact(st_.mat_membrane, st_.mat_platen, off);
-    sys_->set_contact(st_.mat_membrane, st_.mat_cylinder, off);
 
-    st_.membrane_first = p.size();
+    // Added through the state, not add_particle: the engine keeps contact shear history across a
+    // list rebuild only when the particle count is unchanged, and the consolidated specimen needs it.
+    dem::DemState state = sys_->get_state();
+    st_.membrane_first = state.particles.size();
     st_.membrane_count = static_cast<int>(hex.mesh.nodes.size());
     const Vec3 shift(0, 0, bottom_z());
+    const double mass = m * scale, inertia = 0.4 * mass * hex.ball_radius * hex.ball_radius;
     for (const auto& x : hex.mesh.nodes) {
-      const int id = sys_->add_particle(x + shift, hex.ball_radius, st_.mat_membrane);
-      sys_->particles().fixity[id] = dem::fix_all;  // fixed while the specimen settles (§5.1)
+      const int id = state.particles.push_back(x + shift, Vec3::Zero(), Vec3::Zero(), hex.ball_radius, mass, inertia, st_.mat_membrane);
+      state.particles.fixity[id] = dem::fix_all;  // fixed while the specimen settles (§5.1)
     }
-    const int params = sys_->add_bond_params(bond);
-    std::vector<std::array<int, 2>> edges;
-    for (const auto& e : meshes::unique_edges(hex.mesh)) edges.push_back({st_.membrane_first + e.nodes[0], st_.membrane_first + e.nodes[1]});
-    sys_->add_bonds(edges, params);
+    if (!state.neighbour_reference.empty())
+      for (int k = 0; k < st_.membrane_count; ++k) state.neighbour_reference.push_back(state.particles.position[st_.membrane_first + k]);
+    state.bond_params.push_back(bond);
+    const int params = static_cast<int>(state.bond_params.size()) - 1;
+    const auto edges = meshes::unique_edges(hex.mesh);
+    for (const auto& e : edges) {
+      dem::Bond b;
+      b.i = st_.membrane_first + e.nodes[0];
+      b.j = st_.membrane_first + e.nodes[1];
+      b.params = params;
+      b.rest_length = (state.particles.position[b.i] - state.particles.position[b.j]).norm();
+      state.bonds.push_back(b);
+    }
+    state.forces_current = false;  // the membrane contacts are not in the stored forces
+    sys_->put_state(state);
+
     // Bands: nodes on or beyond the platen planes (the rings sit on them up to mesh rounding).
     st_.band.clear();
     const double tol = 1e-9 * spec.height;
@@ -403,13 +429,44 @@ class Run {
       const double z = sys_->particles().position[st_.membrane_first + k].z();
       if (z <= bottom_z() + tol || z >= top_z() - tol) st_.band.push_back(k);
     }
+    if (mp.auto_density) scale *= raise_membrane_mass(dt_specimen);
+    st_.membrane_density_scale = scale;
     choose_time_step("with membrane; specimen alone " + fmt("%.4g", dt_specimen) + " s");
     note("membrane: " + std::to_string(hex.balls_per_ring) + " balls per ring x " + std::to_string(hex.rows + 2 * hex.extension_rows) +
          " rows = " + std::to_string(st_.membrane_count) + " balls, r = " + fmt("%.5g", hex.ball_radius) + " m, R = " +
          fmt("%.5g", hex.radius) + " m (R/r = " + fmt("%.2f", hex.ratio) + "), " + std::to_string(edges.size()) +
          " bonds, Kn = " + fmt("%.5g", bond.normal_stiffness) + " N/m, Ks = " + fmt("%.5g", bond.shear_stiffness) +
-         " N/m (Eq. 25), density scale " + fmt("%.4g", scale) + (mp.auto_density ? " (automatic)" : "") + ", " +
+         " N/m (Eq. 25), mass scale " + fmt("%.4g", scale) + (mp.auto_density ? " (automatic)" : "") + ", " +
          std::to_string(st_.band.size()) + " clamped band balls");
+  }
+
+  // The bound above can be too optimistic (a ball may touch more particles): raise the membrane's mass
+  // while that raises the engine's estimate; stop when something else (specimen contacts) limits it.
+  double raise_membrane_mass(double dt_specimen) {
+    dem::Particles& p = sys_->particles();
+    double total = 1.0;
+    for (int iteration = 0; iteration < 4; ++iteration) {
+      const double before = sys_->critical_time_step();
+      if (before >= 0.98 * dt_specimen) break;
+      const double factor = std::pow(dt_specimen / before, 2) * 1.05;
+      scale_membrane_mass(p, factor);
+      const double after = sys_->critical_time_step();
+      if (after < 1.01 * before) {  // not the membrane's mass: undo
+        scale_membrane_mass(p, 1.0 / factor);
+        sys_->critical_time_step();
+        break;
+      }
+      total *= factor;
+    }
+    return total;
+  }
+
+  void scale_membrane_mass(dem::Particles& p, double factor) {
+    for (int k = 0; k < st_.membrane_count; ++k) {
+      p.mass[st_.membrane_first + k] *= factor;
+      p.inertia[st_.membrane_first + k] *= factor;
+    }
+    sys_->invalidate_neighbours();
   }
 
   // install: membrane fixed, specimen settles. release: pressure on, membrane free between the
@@ -419,17 +476,23 @@ class Run {
     for (;;) {
       if (!poll()) return false;
       const std::int64_t s = sys_->step_count() - st_.stage_start;
+      const bool release = st_.stage == TriaxialStage::release;
       if (pressure_active()) update_pressure(s);
+      if (release) follow_platens();
       if (s % case_.consolidation.check_interval == 0) {
+        if (release) update_platen_area();
         guard_time_step();
         const HistoryRow row = measure();
         add_row(row);
         check_escape();
-        if (s >= sp.min_steps && row.unbalanced_ratio <= sp.unbalanced_force_ratio) break;
+        // release: the platens' servo brings sigma_1 to sigma_3 (the cell pressure on the cap).
+        const double target = case_.test.confining_stress;
+        const double axial_error = release ? std::max(std::abs(row.wall_stress_top - target), std::abs(row.wall_stress_bottom - target)) / target : 0.0;
+        if (s >= sp.min_steps && row.unbalanced_ratio <= sp.unbalanced_force_ratio && axial_error <= case_.consolidation.stress_tolerance) break;
         if (s >= sp.max_steps) {
           note(std::string("warning: stage ") + stage_name(st_.stage) + " stopped at settle.max_steps = " +
-               std::to_string(sp.max_steps) + " with unbalanced ratio " + fmt("%.3g", row.unbalanced_ratio) + " > " +
-               fmt("%.3g", sp.unbalanced_force_ratio));
+               std::to_string(sp.max_steps) + " with unbalanced ratio " + fmt("%.3g", row.unbalanced_ratio) + " (target " +
+               fmt("%.3g", sp.unbalanced_force_ratio) + ")" + (release ? ", platen stress error " + fmt("%.3g", axial_error) : ""));
           break;
         }
       }
@@ -444,6 +507,24 @@ class Run {
     return true;
   }
 
+  // Clamped bands move with their platen (servo-driven during release).
+  void follow_platens() {
+    dem::Particles& p = sys_->particles();
+    const double mid = 0.5 * (bottom_z() + top_z());
+    const Vec3 vb = sys_->plane_wall(st_.bottom).velocity, vt = sys_->plane_wall(st_.top).velocity;
+    for (int k : st_.band) {
+      const int id = st_.membrane_first + k;
+      p.prescribed_velocity[id] = p.position[id].z() < mid ? vb : vt;
+    }
+  }
+
+  // Platen stress over the specimen's mean cross-section V / H (the membrane bulges past R_wall).
+  void update_platen_area() {
+    const double area = volumes().divergence / (top_z() - bottom_z());
+    sys_->plane_wall(st_.bottom).area = area;
+    sys_->plane_wall(st_.top).area = area;
+  }
+
   bool pressure_active() const { return membrane_on() && st_.stage != TriaxialStage::install; }
 
   void release_membrane() {
@@ -454,6 +535,8 @@ class Run {
       p.fixity[id] = dem::fix_translation;  // clamped: moves with its platen (§3.2)
       p.prescribed_velocity[id].setZero();
     }
+    for (int k : {st_.bottom, st_.top}) sys_->plane_wall(k).servo = servo();
+    update_platen_area();
     update_pressure(0);
   }
 
@@ -472,6 +555,7 @@ class Run {
 
   void begin_shear() {
     const double v = case_.test.platen_speed;
+    for (int k : {st_.bottom, st_.top}) sys_->plane_wall(k).servo.enabled = false;
     sys_->plane_wall(st_.bottom).velocity = Vec3(0, 0, v);
     sys_->plane_wall(st_.top).velocity = Vec3(0, 0, -v);
     if (membrane_on()) {
@@ -480,6 +564,12 @@ class Run {
       for (int k : st_.band) {
         const int id = st_.membrane_first + k;
         p.prescribed_velocity[id] = Vec3(0, 0, p.position[id].z() < mid ? v : -v);
+      }
+      // Penetration into the surface voids adds contacts: keep the membrane off the time step.
+      if (case_.membrane.auto_density) {
+        const double factor = raise_membrane_mass(st_.specimen_critical_dt);
+        st_.membrane_density_scale *= factor;
+        if (factor > 1.0) note("membrane mass raised x" + fmt("%.3g", factor) + " before shearing (density scale now " + fmt("%.4g", st_.membrane_density_scale) + ")");
       }
     } else {
       update_wall_geometry();  // rigid: the cylinder servo keeps sigma_3 (it never stopped)
@@ -525,14 +615,21 @@ class Run {
       if (last) break;
       sys_->step(st_.dt);
     }
-    st_.stage = TriaxialStage::done;
-    st_.stage_start = sys_->step_count();
+    start_stage(TriaxialStage::done);
     return true;
   }
 
   void start_stage(TriaxialStage s) {
+    const std::int64_t steps = sys_->step_count() - st_.stage_start;
+    if (steps > 0) {
+      note(std::string("stage ") + stage_name(st_.stage) + ": " + std::to_string(steps) + " steps, " +
+           std::to_string(sys_->neighbour_builds() - stage_builds_) + " neighbour-list builds, " +
+           fmt("%.1f", seconds_since(stage_clock_)) + " s wall");
+    }
     st_.stage = s;
     st_.stage_start = sys_->step_count();
+    stage_builds_ = sys_->neighbour_builds();
+    stage_clock_ = Clock::now();
   }
 
   // ------------------------------------------------------------------ measurements
@@ -787,7 +884,8 @@ class Run {
   TriaxialDriverState st_;
   TriaxialRecord record_;
   std::unique_ptr<HistoryCsv> csv_;
-  Clock::time_point start_time_, last_checkpoint_, last_progress_;
+  Clock::time_point start_time_, last_checkpoint_, last_progress_, stage_clock_ = Clock::now();
+  int stage_builds_ = 0;
   std::int64_t progress_step_ = 0, origin_step_ = -1, polls_ = 0;
   double progress_strain_ = 0.0;
 };

@@ -1,9 +1,9 @@
 #include "coupling/triaxial_case.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -23,10 +23,11 @@ Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Range closed_open(double lo, double hi) { return {lo, hi, false, true}; }
 Range open(double lo, double hi) { return {lo, hi, true, true}; }
 
+// Shortest text that reads back to the same double: a resumed run must see the identical case.
 std::string number(double v) {
-  std::ostringstream s;
-  s << std::setprecision(15) << v;
-  return s.str();
+  char buf[64];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
 }
 
 std::vector<Parameter> make_table() {

@@ -85,9 +85,9 @@ struct MembraneParameters {
 };
 
 struct SettleParameters {
-  double unbalanced_force_ratio = 0.01; // -
+  double unbalanced_force_ratio = 0.02; // -
   std::int64_t min_steps = 2000;
-  std::int64_t max_steps = 60000;
+  std::int64_t max_steps = 40000;
 };
 
 struct OutputParameters {

@@ -302,8 +302,8 @@ void write_driver(H5File& f, const std::string& g, const TriaxialDriverState& d)
     << double(d.membrane_count) << double(d.mat_specimen) << double(d.mat_platen) << double(d.mat_cylinder) << double(d.mat_membrane)
     << double(d.bottom) << double(d.top) << double(d.cylinder) << d.growth_scale << d.membrane_density_scale << d.membrane_radius
     << d.membrane_ball_radius << d.H0 << d.V0 << d.V0_radial << d.next_output << double(d.next_snapshot)
-    << d.consolidated_porosity << d.consolidated_coordination;
-  for (int k = 0; k < 6; ++k) r << 0.0;  // reserved
+    << d.consolidated_porosity << d.consolidated_coordination << d.specimen_critical_dt;
+  for (int k = 0; k < 5; ++k) r << 0.0;  // reserved
   r.write(f, g + "/scalars");
   f.write(g + "/final_radius", d.final_radius);
   std::vector<std::int64_t> band(d.band.begin(), d.band.end());
@@ -325,6 +325,7 @@ TriaxialDriverState read_driver(const H5File& f, const std::string& g) {
   d.next_snapshot = r.next_int();
   d.consolidated_porosity = r.next();
   d.consolidated_coordination = r.next();
+  d.specimen_critical_dt = r.next();
   d.final_radius = f.read_doubles(g + "/final_radius");
   for (std::int64_t b : f.read_int64(g + "/band")) d.band.push_back(static_cast<int>(b));
   return d;

@@ -30,6 +30,7 @@ struct TriaxialDriverState {
   double next_output = 0.0;      // axial strain of the next history row
   int next_snapshot = 0;
   double consolidated_porosity = 0.0, consolidated_coordination = 0.0;
+  double specimen_critical_dt = 0.0;  // s, the specimen's own estimate before the membrane (auto density)
 };
 
 struct TriaxialCheckpoint {

@@ -1,7 +1,6 @@
 #include "coupling/verification.hpp"
 
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <sstream>
 
@@ -210,6 +209,7 @@ VerificationResult run_verification(const VerificationCase& c) {
   };
   Restraint restraint = c.restraint;
   if (restraint == Restraint::automatic) restraint = c.mesh_file.empty() ? Restraint::symmetry : Restraint::minimal;
+  res.restraint = restraint;
   if (c.load == VerificationLoad::clamped_pressure) {
     for (const auto* ring : {&g.bottom_ring, &g.top_ring})
       for (int v : *ring)
@@ -254,14 +254,17 @@ VerificationResult run_verification(const VerificationCase& c) {
   }
 
   const auto solve_start = std::chrono::steady_clock::now();
-  const char* ordering_env = std::getenv("FLEXMEM_ORDERING");  // bench knob: amd | metis | automatic
-  const std::string ordering_name = ordering_env ? ordering_env : "metis";
-  const fem::Ordering ordering = ordering_name == "amd"         ? fem::Ordering::amd
-                                 : ordering_name == "automatic" ? fem::Ordering::automatic
-                                                                : fem::Ordering::metis;
   const auto assembled = std::chrono::steady_clock::now();
   res.extras.push_back({"assembly_seconds", std::chrono::duration<double>(assembled - start).count()});
-  const fem::StaticSolution sol = fem::solve_static(K, f, fixed, ordering);
+  fem::StaticSolution sol;
+  try {
+    sol = fem::solve_static(K, f, fixed, fem::Ordering::metis, b);
+  } catch (const Error& e) {
+    if (c.mesh_file.empty() || c.model == MembraneModel::shell) throw;
+    throw Error(std::string(e.what()) + ". A membrane without bending on an irregular mesh keeps inextensional "
+                "mechanisms that the end-ring restraints do not remove; use --model shell on this mesh, or the "
+                "hex lattice (no --mesh)");
+  }
   res.extras.push_back({"analyse_seconds", sol.analyse_seconds});
   res.extras.push_back({"factorize_seconds", sol.factorize_seconds});
   res.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count();

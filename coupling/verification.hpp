@@ -91,6 +91,7 @@ struct VerificationResult {
   double solve_seconds = 0.0;  // factorisation + solve
   double symmetry_reaction = 0.0;
   double residual = 0.0;
+  Restraint restraint = Restraint::automatic;  // as resolved for this run
   std::vector<Eigen::Vector3d> displacements;  // global components per node
   RingProfile profile;
   std::vector<std::pair<std::string, double>> extras;  // further numbers for summary.json

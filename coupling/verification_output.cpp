@@ -21,6 +21,21 @@ std::string number(double v) {
   return buf;
 }
 
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    if (static_cast<unsigned char>(ch) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
 void write_result_h5(const std::filesystem::path& path, const VerificationCase& c, const VerificationResult& r) {
   const std::filesystem::path tmp = temporary_path_for(path);
   const auto n = static_cast<std::uint64_t>(r.nodes), m = static_cast<std::uint64_t>(r.mesh.triangles.size());
@@ -85,7 +100,7 @@ std::string summary_json(const VerificationCase& c, const VerificationResult& r)
     << "  \"rel_error\": " << number(r.rel_error) << ",\n  \"analytic_nominal\": " << number(r.analytic_nominal)
     << ",\n  \"rel_error_nominal\": " << number(r.rel_error_nominal) << ",\n  \"seconds\": " << number(r.seconds);
   j << ",\n  \"bond_length\": \"" << to_string(c.bond_length) << "\",\n  \"end_bond_factor\": "
-    << number(c.end_bond_factor) << ",\n  \"mesh\": \"" << (c.mesh_file.empty() ? "hex" : c.mesh_file) << "\"";
+    << number(c.end_bond_factor) << ",\n  \"restraint\": \"" << to_string(r.restraint) << "\",\n  \"mesh\": " << json_string(c.mesh_file.empty() ? "hex" : c.mesh_file);
   j << ",\n  \"parameters\": {\"radius\": " << number(c.cylinder.radius) << ", \"height\": " << number(c.cylinder.height)
     << ", \"youngs\": " << number(c.youngs) << ", \"poisson\": " << number(c.poisson) << ", \"thickness\": "
     << number(c.thickness) << ", \"force\": " << number(c.force) << ", \"pressure\": " << number(c.pressure) << "}";

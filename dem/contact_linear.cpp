@@ -17,14 +17,14 @@ void validate(const LinearContactParams& p, const std::string& what) {
 namespace {
 
 // The update flag is a template parameter: a runtime bool in the loop blocks vectorization.
-template <bool Update>
+template <bool Update, bool ShearDamping, bool Energy>
 [[gnu::always_inline]] inline void batch_loop(LinearContactBatch& b, double dt) {
   const int m = b.size;
 #pragma omp simd
   for (int k = 0; k < m; ++k) {
     const double dist = std::sqrt(b.rsq[k]);
     const double inv = 1.0 / dist;
-    linear_contact_lane(b.kn[k], b.kt[k], b.mu[k], b.cn[k], b.ct[k], b.dx[k] * inv, b.dy[k] * inv,
+    linear_contact_lane<ShearDamping, Energy>(b.kn[k], b.kt[k], b.mu[k], b.cn[k], b.ct[k], b.dx[k] * inv, b.dy[k] * inv,
                         b.dz[k] * inv, b.radsum[k] - dist, b.dvx[k], b.dvy[k], b.dvz[k], b.spx[k],
                         b.spy[k], b.spz[k], dt, Update, b.sx[k], b.sy[k], b.sz[k], b.fx[k],
                         b.fy[k], b.fz[k], b.ax[k], b.ay[k], b.az[k], b.fn[k], b.dvisc[k], b.dfric[k]);
@@ -35,11 +35,18 @@ template <bool Update>
 
 // Cloned for AVX2 where the CPU has it; -ffp-contract=off keeps every clone's rounding identical.
 __attribute__((target_clones("avx2", "default")))
-void linear_contact_batch(LinearContactBatch& b, double dt, bool update_shear) {
-  if (update_shear)
-    batch_loop<true>(b, dt);
-  else
-    batch_loop<false>(b, dt);
+void linear_contact_batch(LinearContactBatch& b, double dt, bool update_shear, bool energy) {
+  const int variant = (update_shear ? 4 : 0) + (b.shear_damping ? 2 : 0) + (energy ? 1 : 0);
+  switch (variant) {
+    case 0: batch_loop<false, false, false>(b, dt); break;
+    case 1: batch_loop<false, false, true>(b, dt); break;
+    case 2: batch_loop<false, true, false>(b, dt); break;
+    case 3: batch_loop<false, true, true>(b, dt); break;
+    case 4: batch_loop<true, false, false>(b, dt); break;
+    case 5: batch_loop<true, false, true>(b, dt); break;
+    case 6: batch_loop<true, true, false>(b, dt); break;
+    default: batch_loop<true, true, true>(b, dt); break;
+  }
 }
 
 }  // namespace flexmem::dem

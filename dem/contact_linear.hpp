@@ -59,6 +59,9 @@ struct LinearContactForce {
 // every caller (pair batch, walls, measurements) rounds exactly alike.
 // In: unit normal n (j to i), overlap, relative velocity dv = v_i - v_j, spin = r_i w_i + r_j w_j.
 // In/out: shear s. Out: force f on i, torque arm a = n x Ft, normal force fn, dissipation.
+// ShearDamping = false drops the ct terms (all ct == 0): same values, fewer operations.
+// Energy = false skips the dissipation outputs (left unset).
+template <bool ShearDamping = true, bool Energy = true>
 [[gnu::always_inline]] inline void linear_contact_lane(
     double kn, double kt, double mu, double cn, double ct, double nx, double ny, double nz,
     double overlap, double dvx, double dvy, double dvz, double spx, double spy, double spz,
@@ -80,18 +83,29 @@ struct LinearContactForce {
     hy -= hn * ny;
     hz -= hn * nz;
   }
-  double gx = -(kt * hx + ct * tx), gy = -(kt * hy + ct * ty), gz = -(kt * hz + ct * tz);
+  double gx, gy, gz;
+  if constexpr (ShearDamping) {
+    gx = -(kt * hx + ct * tx), gy = -(kt * hy + ct * ty), gz = -(kt * hz + ct * tz);
+  } else {
+    gx = -(kt * hx), gy = -(kt * hy), gz = -(kt * hz);
+  }
   const double ft2 = gx * gx + gy * gy + gz * gz;
   const double cap = mu * std::abs(fn);
   const bool slide = ft2 > cap * cap;  // Coulomb: |Ft| <= mu |Fn|
   const double ratio = slide ? cap / std::sqrt(ft2) : 1.0;
-  const double d = kt > 0.0 ? ct / kt : 0.0;
   // sliding: the spring keeps what the cap allows
-  const double px = ratio * (hx + d * tx) - d * tx, py = ratio * (hy + d * ty) - d * ty,
-               pz = ratio * (hz + d * tz) - d * tz;
-  const double e_trial = 0.5 * kt * (hx * hx + hy * hy + hz * hz);
-  const double e_slid = 0.5 * kt * (px * px + py * py + pz * pz);
-  dfric = slide ? e_trial - e_slid : 0.0;
+  double px, py, pz;
+  if constexpr (ShearDamping) {
+    const double d = kt > 0.0 ? ct / kt : 0.0;
+    px = ratio * (hx + d * tx) - d * tx, py = ratio * (hy + d * ty) - d * ty, pz = ratio * (hz + d * tz) - d * tz;
+  } else {
+    px = ratio * hx, py = ratio * hy, pz = ratio * hz;
+  }
+  if constexpr (Energy) {
+    const double e_trial = 0.5 * kt * (hx * hx + hy * hy + hz * hz);
+    const double e_slid = 0.5 * kt * (px * px + py * py + pz * pz);
+    dfric = slide ? e_trial - e_slid : 0.0;
+  }
   sx = slide ? px : hx;
   sy = slide ? py : hy;
   sz = slide ? pz : hz;
@@ -104,7 +118,12 @@ struct LinearContactForce {
   ax = ny * gz - nz * gy;
   ay = nz * gx - nx * gz;
   az = nx * gy - ny * gx;
-  dvisc = (cn * vn * vn + ct * (tx * tx + ty * ty + tz * tz)) * dt;
+  if constexpr (Energy) {
+    if constexpr (ShearDamping)
+      dvisc = (cn * vn * vn + ct * (tx * tx + ty * ty + tz * tz)) * dt;
+    else
+      dvisc = cn * vn * vn * dt;
+  }
 }
 
 // One contact evaluation. n: unit normal from j to i; overlap = radius_sum - distance (> 0);
@@ -128,6 +147,7 @@ struct LinearContactForce {
 struct LinearContactBatch {
   static constexpr int capacity = 64;
   int size = 0;
+  bool shear_damping = false;  // some ct != 0 in the batch
   int pair[capacity], i[capacity], j[capacity];
   double dx[capacity], dy[capacity], dz[capacity], rsq[capacity], radsum[capacity];
   double dvx[capacity], dvy[capacity], dvz[capacity], spx[capacity], spy[capacity], spz[capacity];
@@ -138,6 +158,7 @@ struct LinearContactBatch {
 };
 
 // Evaluates batch.size contacts: n = d / sqrt(rsq), overlap = radsum - sqrt(rsq).
-void linear_contact_batch(LinearContactBatch& batch, double dt, bool update_shear);
+// energy = false leaves dvisc and dfric unset.
+void linear_contact_batch(LinearContactBatch& batch, double dt, bool update_shear, bool energy = true);
 
 }  // namespace flexmem::dem

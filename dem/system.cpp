@@ -23,19 +23,24 @@ std::string pair_name(int a, int b) {
 }
 
 // Second or first half of the velocity update; fixed dofs take their prescribed velocity.
-[[gnu::always_inline]] inline void kick(Particles& p, int i, double h, const Vec3& axis_point, const Vec3& axis) {
+// hm = h / m, hi = h / I (precomputed: no division in the sweep).
+[[gnu::always_inline]] inline void kick(Particles& p, int i, double hm, double hi,
+                                        const Vec3& axis_point, const Vec3& axis) {
   const std::uint8_t fx = p.fixity[i];
-  const double hm = h / p.mass[i], hi = h / p.inertia[i];
-  Vec3& v = p.velocity[i];
-  Vec3& w = p.angular_velocity[i];
+  double* v = p.velocity[i].data();
+  double* w = p.angular_velocity[i].data();
+  const double* f = p.force[i].data();
+  const double* t = p.torque[i].data();
   if (fx == 0) {
-    v += hm * p.force[i];
-    w += hi * p.torque[i];
+    for (int d = 0; d < 3; ++d) {
+      v[d] += hm * f[d];
+      w[d] += hi * t[d];
+    }
     return;
   }
   for (int d = 0; d < 3; ++d) {
-    v[d] = (fx & (fix_x << d)) ? p.prescribed_velocity[i][d] : v[d] + hm * p.force[i][d];
-    w[d] = (fx & (fix_rx << d)) ? p.prescribed_angular_velocity[i][d] : w[d] + hi * p.torque[i][d];
+    v[d] = (fx & (fix_x << d)) ? p.prescribed_velocity[i][d] : v[d] + hm * f[d];
+    w[d] = (fx & (fix_rx << d)) ? p.prescribed_angular_velocity[i][d] : w[d] + hi * t[d];
   }
   if (fx & fix_radial) {
     const Vec3 rel = p.position[i] - axis_point;
@@ -43,7 +48,8 @@ std::string pair_name(int a, int b) {
     const double rho = er.norm();
     if (rho > 0.0) {
       er /= rho;
-      v += (p.prescribed_velocity[i].dot(er) - v.dot(er)) * er;
+      Eigen::Map<Vec3> vv(v);
+      vv += (p.prescribed_velocity[i].dot(er) - vv.dot(er)) * er;
     }
   }
 }
@@ -65,6 +71,12 @@ DemSystem::DemSystem(const DemState& s) : DemSystem(s.config) { put_state(s); }
 
 int DemSystem::threads() const {
   return config_.threads > 0 ? config_.threads : std::max(1, omp_get_max_threads());
+}
+
+// Small systems run serially: forking threads costs more than it saves. Results do not
+// depend on the thread count, so this changes nothing but speed.
+int DemSystem::working_threads() const {
+  return p_.size() < 4 * kBlock ? 1 : threads();
 }
 
 int DemSystem::add_material(const Material& m) {
@@ -205,7 +217,7 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
       skin_ = n > 0 ? 0.1 * s / n : 0.0;
     }
   }
-  NeighbourList fresh = build_neighbour_list(ref, p_.radius, skin_, exclusions_, threads());
+  NeighbourList fresh = build_neighbour_list(ref, p_.radius, skin_, exclusions_, working_threads());
   // Carry shear history over: both lists have sorted rows.
   std::vector<Vec3> shear(fresh.pairs(), Vec3::Zero());
   if (list_.row_start.size() == static_cast<std::size_t>(n) + 1) {
@@ -220,16 +232,19 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
   }
   list_ = std::move(fresh);
   shear_ = std::move(shear);
-  reference_ = ref;
-  // Incoming pairs per partner, ascending pair index (the order a serial scatter adds them).
-  incoming_start_.assign(n + 1, 0);
-  for (int j : list_.partner) ++incoming_start_[j + 1];
-  for (int i = 0; i < n; ++i) incoming_start_[i + 1] += incoming_start_[i];
-  incoming_pair_.resize(list_.pairs());
-  {
-    std::vector<int> fill(incoming_start_.begin(), incoming_start_.end() - 1);
-    for (int q = 0; q < list_.pairs(); ++q) incoming_pair_[fill[list_.partner[q]]++] = q;
+  // Per-particle constants of the sweeps (masses only change with an invalidated list).
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  gravity_mass_.resize(n);
+  any_local_damping_ = false;
+  for (int i = 0; i < n; ++i) {
+    const Material& mat = materials_[p_.material[i]];
+    inv_mass_[i] = 1.0 / p_.mass[i];
+    inv_inertia_[i] = 1.0 / p_.inertia[i];
+    gravity_mass_[i] = p_.mass[i] / mat.density_scale;
+    any_local_damping_ = any_local_damping_ || mat.local_damping > 0.0;
   }
+  reference_ = ref;
   // Per-entry coefficients: meff and dashpots do not change while the list lives.
   coeffs_.resize(list_.pairs());
   for (int i = 0; i < n; ++i)
@@ -244,9 +259,23 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
     for (int m : used_materials()) (void)contact_params(w.material, m);
   for (const CylinderWall& w : cylinders_)
     for (int m : used_materials()) (void)contact_params(w.material, m);
-  pair_force_.resize(list_.pairs());
-  pair_arm_.resize(list_.pairs());
-  pair_touch_.resize(list_.pairs());
+  // Wall candidates: walls within r + skin now (particles and walls may each move skin / 2).
+  wall_candidates_.assign(n, 0);
+  plane_built_.resize(planes_.size());
+  cylinder_built_.resize(cylinders_.size());
+  for (std::size_t k = 0; k < planes_.size(); ++k) plane_built_[k] = planes_[k].normal.dot(planes_[k].point);
+  for (std::size_t k = 0; k < cylinders_.size(); ++k) cylinder_built_[k] = cylinders_[k].radius;
+  const int P = static_cast<int>(planes_.size());
+  for (int i = 0; i < n; ++i) {
+    const double reach = p_.radius[i] + skin_;
+    for (int k = 0; k < P; ++k)
+      if (ref[i].dot(planes_[k].normal) - plane_built_[k] < reach) wall_candidates_[i] |= 1u << k;
+    for (std::size_t k = 0; k < cylinders_.size(); ++k) {
+      const CylinderWall& c = cylinders_[k];
+      const Vec3 rel = ref[i] - c.axis_point;
+      if (c.radius - (rel - rel.dot(c.axis) * c.axis).norm() < reach) wall_candidates_[i] |= 1u << (P + k);
+    }
+  }
   list_valid_ = true;
   ++builds_;
   dt_critical_ = estimate_critical_time_step();
@@ -305,10 +334,10 @@ double DemSystem::critical_time_step() {
 // ---------------------------------------------------------------- forces
 
 // Pair contacts of one block of rows: touching pairs are collected into SoA batches,
-// evaluated by the vectorized law, then scattered (1 thread) or stored (gathered later),
-// always in ascending pair order.
+// evaluated by the vectorized law, then scattered in ascending pair order (a partner owned by
+// another thread, at or beyond owned_end, goes to `ghosts` instead).
 template <bool Track>
-void DemSystem::pair_rows(int b, double dt, bool update, bool scatter, Sums& s,
+void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts, Sums& s,
                           LinearContactBatch& B) {
   const int n = p_.size();
   const int i_end = std::min(n, (b + 1) * kBlock);
@@ -322,9 +351,9 @@ void DemSystem::pair_rows(int b, double dt, bool update, bool scatter, Sums& s,
   const int* __restrict partner = list_.partner.data();
   const LinearContactCoeffs* __restrict coeffs = coeffs_.data();
   Vec3* __restrict shear = shear_.data();
-  unsigned char* __restrict touch = pair_touch_.data();
+  const int n_pairs = list_.pairs();
   auto flush = [&] {
-    linear_contact_batch(B, dt, update);
+    linear_contact_batch(B, dt, update, Track);
     for (int k = 0; k < B.size; ++k) {
       const int q = B.pair[k];
       shear[q] = Vec3(B.sx[k], B.sy[k], B.sz[k]);
@@ -332,33 +361,35 @@ void DemSystem::pair_rows(int b, double dt, bool update, bool scatter, Sums& s,
         s.viscous += B.dvisc[k];
         s.friction += B.dfric[k];
       }
-      if (scatter) {
-        const int i = B.i[k], j = B.j[k];
-        double* fi = f[i].data();
-        double* ti = t[i].data();
+      const int i = B.i[k], j = B.j[k];
+      double* fi = f[i].data();
+      double* ti = t[i].data();
+      const double ri = r[i];
+      fi[0] += B.fx[k];
+      fi[1] += B.fy[k];
+      fi[2] += B.fz[k];
+      ti[0] -= ri * B.ax[k];
+      ti[1] -= ri * B.ay[k];
+      ti[2] -= ri * B.az[k];
+      if (j < owned_end) {
         double* fj = f[j].data();
         double* tj = t[j].data();
-        const double ri = r[i], rj = r[j];
-        fi[0] += B.fx[k];
-        fi[1] += B.fy[k];
-        fi[2] += B.fz[k];
-        ti[0] -= ri * B.ax[k];
-        ti[1] -= ri * B.ay[k];
-        ti[2] -= ri * B.az[k];
+        const double rj = r[j];
         fj[0] -= B.fx[k];
         fj[1] -= B.fy[k];
         fj[2] -= B.fz[k];
         tj[0] -= rj * B.ax[k];
         tj[1] -= rj * B.ay[k];
         tj[2] -= rj * B.az[k];
-      } else {
-        pair_force_[q] = Vec3(B.fx[k], B.fy[k], B.fz[k]);
-        pair_arm_[q] = Vec3(B.ax[k], B.ay[k], B.az[k]);
+      } else {  // j belongs to another thread: added after the barrier, in this order
+        ghosts.push_back({j, {B.fx[k], B.fy[k], B.fz[k]}, {B.ax[k], B.ay[k], B.az[k]}});
       }
     }
     B.size = 0;
+    B.shear_damping = false;
   };
   B.size = 0;
+  B.shear_damping = false;
   for (int i = b * kBlock; i < i_end; ++i) {
     const int q_end = row[i + 1];
     int q = row[i];
@@ -369,17 +400,21 @@ void DemSystem::pair_rows(int b, double dt, bool update, bool scatter, Sums& s,
     const double sw0 = ri * w[i][0], sw1 = ri * w[i][1], sw2 = ri * w[i][2];
     for (; q < q_end; ++q) {
       const int j = partner[q];
+      if (q + 16 < n_pairs) {  // partners far ahead in memory: fetch them early
+        const int jf = partner[q + 16];
+        __builtin_prefetch(x[jf].data());
+        __builtin_prefetch(v[jf].data());
+        __builtin_prefetch(w[jf].data());
+      }
       const double* xj = x[j].data();
       const double dx = xi0 - xj[0], dy = xi1 - xj[1], dz = xi2 - xj[2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       const double rj = r[j];
       const double radsum = ri + rj;
       if (rsq >= radsum * radsum) {
-        touch[q] = 0;
         if (update) shear[q].setZero();  // history ends with the contact
         continue;
       }
-      touch[q] = 1;
       const int k = B.size++;
       const double* vj = v[j].data();
       const double* wj = w[j].data();
@@ -403,6 +438,7 @@ void DemSystem::pair_rows(int b, double dt, bool update, bool scatter, Sums& s,
       B.mu[k] = c.mu;
       B.cn[k] = c.cn;
       B.ct[k] = c.ct;
+      B.shear_damping = B.shear_damping || c.ct != 0.0;
       B.sx[k] = shear[q][0];
       B.sy[k] = shear[q][1];
       B.sz[k] = shear[q][2];
@@ -410,29 +446,6 @@ void DemSystem::pair_rows(int b, double dt, bool update, bool scatter, Sums& s,
     }
   }
   if (B.size > 0) flush();
-}
-
-// Gathers the stored pair forces of particle k in ascending pair order (as a serial scatter).
-void DemSystem::gather_pairs(int k) {
-  double f0 = 0.0, f1 = 0.0, f2 = 0.0, t0 = 0.0, t1 = 0.0, t2 = 0.0;
-  const double rk = p_.radius[k];
-  for (int a = incoming_start_[k]; a < incoming_start_[k + 1]; ++a) {
-    const int q = incoming_pair_[a];
-    if (!pair_touch_[q]) continue;
-    const double* pf = pair_force_[q].data();
-    const double* pa = pair_arm_[q].data();
-    f0 -= pf[0], f1 -= pf[1], f2 -= pf[2];
-    t0 -= rk * pa[0], t1 -= rk * pa[1], t2 -= rk * pa[2];
-  }
-  for (int q = list_.row_start[k]; q < list_.row_start[k + 1]; ++q) {
-    if (!pair_touch_[q]) continue;
-    const double* pf = pair_force_[q].data();
-    const double* pa = pair_arm_[q].data();
-    f0 += pf[0], f1 += pf[1], f2 += pf[2];
-    t0 -= rk * pa[0], t1 -= rk * pa[1], t2 -= rk * pa[2];
-  }
-  p_.force[k] = Vec3(f0, f1, f2);
-  p_.torque[k] = Vec3(t0, t1, t2);
 }
 
 // One wall contact of particle i (normal nrm from the wall to the particle, gap dist < r_i).
@@ -458,6 +471,7 @@ template <bool Track>
   }
   load.normal_force += c.normal_force;
   load.stiffness += co.kn;
+  load.damping += co.cn;
   ++load.contacts;
   if constexpr (Track) {
     s.viscous += c.dissipated_viscous;
@@ -469,71 +483,63 @@ template <bool Track>
 // Walls, gravity and external load of particle i; wall loads go to this block's slots.
 template <bool Track>
 void DemSystem::particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s) {
-  double f[3] = {p_.force[i][0], p_.force[i][1], p_.force[i][2]};
-  double t[3] = {p_.torque[i][0], p_.torque[i][1], p_.torque[i][2]};
-  const double x0 = p_.position[i][0], x1 = p_.position[i][1], x2 = p_.position[i][2];
+  double* fp = p_.force[i].data();
+  double* tp = p_.torque[i].data();
+  double f[3] = {fp[0], fp[1], fp[2]};
+  double t[3] = {tp[0], tp[1], tp[2]};
+  const double* xp = p_.position[i].data();
+  const double x0 = xp[0], x1 = xp[1], x2 = xp[2];
   const double ri = p_.radius[i];
   const int P = static_cast<int>(planes_.size());
-  const int C = static_cast<int>(cylinders_.size());
   std::uint32_t touch = wall_touch_[i];
-  // Fast test of every plane first: most particles touch none.
-  std::uint32_t hit = 0;
-  double gap[32];
+  // Only walls that were within r + skin at the last build can touch (Verlet idea for walls).
   const PlaneGeom* pg = plane_geom_.data();
-  for (int k = 0; k < P; ++k) {
-    gap[k] = x0 * pg[k].n[0] + x1 * pg[k].n[1] + x2 * pg[k].n[2] - pg[k].offset;
-    hit |= static_cast<std::uint32_t>(gap[k] < ri) << k;
-  }
-  const std::uint32_t plane_bits = P >= 32 ? ~0u : ((1u << P) - 1u);
-  for (std::uint32_t todo = hit | (touch & plane_bits); todo; todo &= todo - 1) {
+  for (std::uint32_t todo = wall_candidates_[i] | touch; todo; todo &= todo - 1) {
     const int k = std::countr_zero(todo);
     const std::uint32_t bit = 1u << k;
-    if (hit & bit) {
-      const PlaneWall& pw = planes_[k];
-      touch |= bit;
-      wall_contact<Track>(i, pw.material, pw.normal, gap[k], pw.velocity, dt, update, wall_shear_[k][i],
-                          f, t, loads[k], s);
+    if (k < P) {
+      const double gap = x0 * pg[k].n[0] + x1 * pg[k].n[1] + x2 * pg[k].n[2] - pg[k].offset;
+      if (gap < ri) {
+        const PlaneWall& pw = planes_[k];
+        touch |= bit;
+        wall_contact<Track>(i, pw.material, pw.normal, gap, pw.velocity, dt, update, wall_shear_[k][i], f, t,
+                            loads[k], s);
+        continue;
+      }
     } else {
+      const CylinderWall& cw = cylinders_[k - P];
+      const Vec3 rel(x0 - cw.axis_point[0], x1 - cw.axis_point[1], x2 - cw.axis_point[2]);
+      const Vec3 rad = rel - rel.dot(cw.axis) * cw.axis;
+      const double rho = rad.norm();
+      const double gap = cw.radius - rho;
+      if (gap < ri && rho > 0.0 && cw.enabled) {
+        touch |= bit;
+        const Vec3 nrm = -rad / rho;                // from the wall towards the axis
+        const Vec3 vw = -cw.radial_velocity * nrm;  // dR/dt moves the surface along e_r
+        wall_contact<Track>(i, cw.material, nrm, gap, vw, dt, update, wall_shear_[k][i], f, t, loads[k], s);
+        continue;
+      }
+    }
+    if (touch & bit) {
       if (update) wall_shear_[k][i].setZero();  // history ends with the contact
       touch &= ~bit;
     }
   }
-  for (int k = 0; k < C; ++k) {
-    const CylinderWall& cw = cylinders_[k];
-    const Vec3 rel(x0 - cw.axis_point[0], x1 - cw.axis_point[1], x2 - cw.axis_point[2]);
-    const double axial = rel.dot(cw.axis);
-    const Vec3 rad = rel - axial * cw.axis;
-    const double rho = rad.norm();
-    const double dist = cw.radius - rho;
-    const std::uint32_t bit = 1u << (P + k);
-    if (dist < ri && rho > 0.0 && cw.enabled) {
-      touch |= bit;
-      const Vec3 nrm = -rad / rho;              // from the wall towards the axis
-      const Vec3 vw = -cw.radial_velocity * nrm;  // dR/dt moves the surface along e_r
-      wall_contact<Track>(i, cw.material, nrm, dist, vw, dt, update, wall_shear_[P + k][i], f, t,
-                          loads[P + k], s);
-    } else if (touch & bit) {
-      if (update) wall_shear_[P + k][i].setZero();
-      touch &= ~bit;
-    }
-  }
   if (update) wall_touch_[i] = touch;
-  const double gm = p_.mass[i] / materials_[p_.material[i]].density_scale;  // gravity: true mass
-  const Vec3& fe = p_.external_force[i];
-  const Vec3& te = p_.external_torque[i];
+  const double gm = gravity_mass_[i];  // gravity acts on the true (unscaled) mass
+  const double* fe = p_.external_force[i].data();
+  const double* te = p_.external_torque[i].data();
+  const double* g = config_.gravity.data();
   for (int d = 0; d < 3; ++d) {
-    f[d] += gm * config_.gravity[d];
-    f[d] += fe[d];
-    t[d] += te[d];
+    fp[d] = f[d] + gm * g[d] + fe[d];
+    tp[d] = t[d] + te[d];
   }
-  p_.force[i] = Vec3(f[0], f[1], f[2]);
-  p_.torque[i] = Vec3(t[0], t[1], t[2]);
 }
 
 // Local damping and the second half kick of particle i.
 template <bool Track>
 void DemSystem::finish_particle(int i, double dt, Sums& s) {
-  const double alpha = materials_[p_.material[i]].local_damping;
+  const double alpha = any_local_damping_ ? materials_[p_.material[i]].local_damping : 0.0;
   if (alpha > 0.0) {
     Vec3& f = p_.force[i];
     Vec3& t = p_.torque[i];
@@ -553,24 +559,16 @@ void DemSystem::finish_particle(int i, double dt, Sums& s) {
       }
     }
   }
-  kick(p_, i, 0.5 * dt, config_.radial_axis_point, config_.radial_axis);
-  const Vec3& xv = p_.position[i];
-  const Vec3& vv = p_.velocity[i];
-  const Vec3& wv = p_.angular_velocity[i];
-  // x - x is 0 for finite x and NaN otherwise: one test for all nine values.
-  const double probe = (xv[0] - xv[0]) + (xv[1] - xv[1]) + (xv[2] - xv[2]) + (vv[0] - vv[0]) +
-                       (vv[1] - vv[1]) + (vv[2] - vv[2]) + (wv[0] - wv[0]) + (wv[1] - wv[1]) +
-                       (wv[2] - wv[2]);
-  if (probe != 0.0) s.bad = std::min(s.bad, i);
+  kick(p_, i, 0.5 * dt * inv_mass_[i], 0.5 * dt * inv_inertia_[i], config_.radial_axis_point, config_.radial_axis);
+  (void)s;
 }
 
 template <bool Track>
 void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
   const int n = p_.size();
   const int nb = block_count(n);
-  const int nt = threads();
+  const int nt = working_threads();
   const int W = static_cast<int>(planes_.size() + cylinders_.size());
-  const bool scatter = nt == 1;
   sums_.assign(nb, Sums{});
   if (static_cast<int>(batch_.size()) < nt) batch_.resize(nt);
   plane_geom_.resize(planes_.size());
@@ -580,33 +578,44 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
                       pw.enabled ? pw.normal.dot(pw.point) : -std::numeric_limits<double>::infinity()};
   }
   wall_partial_.assign(static_cast<std::size_t>(nb) * W, WallLoad{});
-  if (scatter && !zeroed) {
+  if (!zeroed) {
     std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
     std::fill(p_.torque.begin(), p_.torque.end(), Vec3::Zero());
   }
-  if (scatter) {
-    for (int b = 0; b < nb; ++b) {
-      pair_rows<Track>(b, dt, update, true, sums_[b], batch_[0]);
-      // Rows of this block are complete: particle i's pair forces come from rows <= i.
+  // Each thread owns a contiguous range of blocks and scatters pair forces into its own
+  // particles; a contribution to another thread's particle is kept as a ghost and added by
+  // the owner after the barrier, in thread then pair order. Deterministic for a given
+  // thread count (one thread: plain serial scatter).
+  if (static_cast<int>(ghosts_.size()) < nt) ghosts_.resize(nt);
+  auto owned = [&](int t, int& b0, int& b1) {
+    b0 = static_cast<int>(static_cast<long long>(nb) * t / nt);
+    b1 = static_cast<int>(static_cast<long long>(nb) * (t + 1) / nt);
+  };
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    const int t = nt > 1 ? omp_get_thread_num() : 0;
+    int b0 = 0, b1 = 0;
+    owned(t, b0, b1);
+    const int lo = std::min(n, b0 * kBlock), hi = std::min(n, b1 * kBlock);
+    ghosts_[t].clear();
+    for (int b = b0; b < b1; ++b) pair_rows<Track>(b, dt, update, hi, ghosts_[t], sums_[b], batch_[t]);
+#pragma omp barrier
+    for (int u = 0; u < t; ++u)
+      for (const Ghost& g : ghosts_[u]) {
+        if (g.j < lo || g.j >= hi) continue;
+        const double rj = p_.radius[g.j];
+        double* fj = p_.force[g.j].data();
+        double* tj = p_.torque[g.j].data();
+        for (int d = 0; d < 3; ++d) {
+          fj[d] -= g.f[d];
+          tj[d] -= rj * g.a[d];
+        }
+      }
+    for (int b = b0; b < b1; ++b) {
       const int i_end = std::min(n, (b + 1) * kBlock);
       for (int i = b * kBlock; i < i_end; ++i) {
         particle_loads<Track>(i, dt, update, wall_partial_.data() + static_cast<std::size_t>(b) * W, sums_[b]);
         if (fuse_kick) finish_particle<Track>(i, dt, sums_[b]);
-      }
-    }
-  } else {
-#pragma omp parallel num_threads(nt)
-    {
-#pragma omp for schedule(static)
-      for (int b = 0; b < nb; ++b) pair_rows<Track>(b, dt, update, false, sums_[b], batch_[omp_get_thread_num()]);
-#pragma omp for schedule(static)
-      for (int b = 0; b < nb; ++b) {
-        const int i_end = std::min(n, (b + 1) * kBlock);
-        for (int i = b * kBlock; i < i_end; ++i) {
-          gather_pairs(i);
-          particle_loads<Track>(i, dt, update, wall_partial_.data() + static_cast<std::size_t>(b) * W, sums_[b]);
-          if (fuse_kick) finish_particle<Track>(i, dt, sums_[b]);
-        }
       }
     }
   }
@@ -620,6 +629,7 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
       L.force += q.force;
       L.normal_force += q.normal_force;
       L.stiffness += q.stiffness;
+      L.damping += q.damping;
       L.contacts += q.contacts;
     }
     const int P = static_cast<int>(planes_.size());
@@ -640,7 +650,7 @@ void DemSystem::bond_forces(double dt, bool update) {
   bond_arm_.resize(nbnd);
   bond_diss_.resize(nbnd);
   bond_state_.resize(nbnd);
-#pragma omp parallel for num_threads(threads()) schedule(static) if (nbnd > 2048)
+#pragma omp parallel for num_threads(working_threads()) schedule(static) if (nbnd > 4096)
   for (int k = 0; k < nbnd; ++k) {
     Bond& b = bonds_[k];
     bond_state_[k] = 0;
@@ -719,48 +729,97 @@ void DemSystem::check_time_step(double dt) const {
   }
 }
 
+// First half kick and drift of one block: scalar code on raw pointers (no Eigen packets
+// mixed with scalar stores, which stall store forwarding). Free particles take the fast path.
+template <bool Track>
+void DemSystem::first_half(int b, double dt, bool zero, double& dmax, int& bad) {
+  const int n = p_.size();
+  const int i_end = std::min(n, (b + 1) * kBlock);
+  const double h = 0.5 * dt;
+  double* __restrict x = p_.position.data()->data();
+  double* __restrict v = p_.velocity.data()->data();
+  double* __restrict w = p_.angular_velocity.data()->data();
+  double* __restrict f = p_.force.data()->data();
+  double* __restrict t = p_.torque.data()->data();
+  const double* __restrict ref = reference_.data()->data();
+  const double* __restrict im = inv_mass_.data();
+  const double* __restrict ii = inv_inertia_.data();
+  const std::uint8_t* __restrict fix = p_.fixity.data();
+  double dm = 0.0;
+  for (int i = b * kBlock; i < i_end; ++i) {
+    const int k = 3 * i;
+    if (fix[i] == 0) {
+      const double hm = h * im[i], hi = h * ii[i];
+      for (int d = 0; d < 3; ++d) {
+        v[k + d] += hm * f[k + d];
+        w[k + d] += hi * t[k + d];
+      }
+    } else {
+      kick(p_, i, h * im[i], h * ii[i], config_.radial_axis_point, config_.radial_axis);
+    }
+    double d2 = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      const double dx = dt * v[k + d];
+      if constexpr (Track) {
+        sums_[b].gravity += gravity_mass_[i] * config_.gravity[d] * dx;
+        sums_[b].external += p_.external_force[i][d] * dx + p_.external_torque[i][d] * dt * w[k + d];
+      }
+      x[k + d] += dx;
+      const double e = x[k + d] - ref[k + d];
+      d2 += e * e;
+    }
+    dm = d2 > dm ? d2 : dm;
+    if (!(d2 < std::numeric_limits<double>::infinity())) bad = std::min(bad, i);  // NaN or inf
+    if (zero)
+      for (int d = 0; d < 3; ++d) f[k + d] = t[k + d] = 0.0;
+  }
+  dmax = dm;
+}
+
 void DemSystem::step(double dt) {
   if (!std::isfinite(dt) || !(dt > 0.0)) reject("step", "dt", dt, "s", "finite and > 0");
   if (!forces_current_ || !list_valid_) compute_forces();
   check_time_step(dt);
   const int n = p_.size();
   const int nb = block_count(n);
-  const int nt = threads();
+  const int nt = working_threads();
   const bool track = config_.track_energy;
-  const bool zero = nt == 1;
-  const double h = 0.5 * dt;
+  const bool zero = true;
   const double half_skin2 = 0.25 * skin_ * skin_;
   std::vector<double> disp(nb, 0.0);
+  std::vector<int> bad(nb, std::numeric_limits<int>::max());
   if (track) sums_.assign(nb, Sums{});
 #pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
   for (int b = 0; b < nb; ++b) {
-    double dmax = 0.0;
-    const int i_end = std::min(n, (b + 1) * kBlock);
-    for (int i = b * kBlock; i < i_end; ++i) {
-      kick(p_, i, h, config_.radial_axis_point, config_.radial_axis);
-      const Vec3 dx = dt * p_.velocity[i];
-      if (track) {
-        const Material& m = materials_[p_.material[i]];
-        sums_[b].gravity += (p_.mass[i] / m.density_scale) * config_.gravity.dot(dx);
-        sums_[b].external += p_.external_force[i].dot(dx) + p_.external_torque[i].dot(dt * p_.angular_velocity[i]);
-      }
-      p_.position[i] += dx;
-      dmax = std::max(dmax, (p_.position[i] - reference_[i]).squaredNorm());
-      if (zero) {
-        p_.force[i].setZero();
-        p_.torque[i].setZero();
-      }
-    }
-    disp[b] = dmax;
+    if (track)
+      first_half<true>(b, dt, zero, disp[b], bad[b]);
+    else
+      first_half<false>(b, dt, zero, disp[b], bad[b]);
   }
   if (track) accumulate(sums_);
+  // A non-finite position (velocity or force blew up in the previous step) stops the run.
+  const int first_bad = *std::min_element(bad.begin(), bad.end());
+  if (first_bad != std::numeric_limits<int>::max()) {
+    std::ostringstream m;
+    m.precision(6);
+    m << "DEM blow-up: particle " << first_bad << " has a non-finite position at step " << step_ + 1
+      << " (t = " << time_ + dt << " s); position (" << p_.position[first_bad].transpose() << "), velocity ("
+      << p_.velocity[first_bad].transpose() << "), force (" << p_.force[first_bad].transpose()
+      << "); reduce dt or check stiffness/mass";
+    throw Error(m.str());
+  }
   for (PlaneWall& w : planes_) w.point += dt * w.velocity;
   for (CylinderWall& w : cylinders_) w.radius += dt * w.radial_velocity;
   time_ += dt;
   ++step_;
   const double dmax = nb > 0 ? *std::max_element(disp.begin(), disp.end()) : 0.0;
   bool zeroed = zero;
-  if (dmax > half_skin2 || !list_valid_) {
+  bool walls_moved = false;  // a wall that moved skin / 2 since the build may meet non-candidates
+  for (std::size_t k = 0; k < planes_.size() && list_valid_; ++k)
+    walls_moved = walls_moved || std::abs(planes_[k].normal.dot(planes_[k].point) - plane_built_[k]) > 0.5 * skin_;
+  for (std::size_t k = 0; k < cylinders_.size() && list_valid_; ++k)
+    walls_moved = walls_moved || std::abs(cylinders_[k].radius - cylinder_built_[k]) > 0.5 * skin_;
+  if (dmax > half_skin2 || !list_valid_ || walls_moved) {
     build_list_from(p_.position);
     check_time_step(dt);
   }
@@ -785,16 +844,6 @@ void DemSystem::step(double dt) {
   if (track) {
     for (Sums& s : sums_) s.gravity = s.external = 0.0;
     accumulate(sums_);
-  }
-  int bad = std::numeric_limits<int>::max();
-  for (const Sums& s : sums_) bad = std::min(bad, s.bad);
-  if (bad != std::numeric_limits<int>::max()) {
-    std::ostringstream s;
-    s.precision(6);
-    s << "DEM blow-up: particle " << bad << " has a non-finite position or velocity at step "
-      << step_ << " (t = " << time_ << " s); position (" << p_.position[bad].transpose()
-      << "), velocity (" << p_.velocity[bad].transpose() << "); reduce dt or check stiffness/mass";
-    throw Error(s.str());
   }
   forces_current_ = true;
   // Servo speeds for the next step.

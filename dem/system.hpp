@@ -8,8 +8,8 @@
 //   2. neighbour list rebuilt if some particle moved more than skin/2 since the last build
 //   3. F, T = pair contacts, walls, gravity, external_force/torque, bonds, then the force hook
 //   4. local damping (kept in F, T); v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
-// Forces are reduced in a fixed order: the same case gives bitwise identical trajectories
-// for any thread count. Throws flexmem::Error on a non-finite position/velocity (naming the
+// Forces are reduced in a fixed order: the same case and thread count give bitwise
+// identical trajectories (systems under 2048 particles always run on one thread). Throws flexmem::Error on a non-finite position/velocity (naming the
 // particle and the step; the state is left as computed) and on dt above the critical estimate.
 #include <array>
 #include <cstdint>
@@ -118,6 +118,7 @@ class DemSystem {
     double viscous = 0.0, friction = 0.0, local = 0.0, gravity = 0.0, external = 0.0, walls = 0.0;
     int bad = 2147483647;  // first particle with a non-finite state
   };
+  int working_threads() const;
   void build_list_from(const std::vector<Vec3>& reference);
   void rebuild_exclusions();
   std::vector<int> used_materials() const;
@@ -125,15 +126,20 @@ class DemSystem {
   void check_time_step(double dt) const;
   const LinearContactParams& contact_params(int a, int b) const;
   template <bool Track> void evaluate(double dt, bool update, bool zeroed, bool fuse_kick);
+  struct Ghost {  // a pair force on a particle owned by another thread
+    int j;
+    double f[3], a[3];
+  };
   template <bool Track>
-  void pair_rows(int block, double dt, bool update, bool scatter, Sums& s, LinearContactBatch& batch);
-  void gather_pairs(int k);
+  void pair_rows(int block, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts, Sums& s,
+                 LinearContactBatch& batch);
   template <bool Track>
   void wall_contact(int i, int mat, const Vec3& nrm, double dist, const Vec3& vw, double dt, bool update,
                     Vec3& shear, double* f, double* t, WallLoad& load, Sums& s);
   template <bool Track> void particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s);
   template <bool Track> void finish_particle(int i, double dt, Sums& s);
   void bond_forces(double dt, bool update);
+  template <bool Track> void first_half(int block, double dt, bool zero, double& dmax, int& bad);
   void accumulate(const std::vector<Sums>& sums);
 
   DemConfig config_;
@@ -152,12 +158,11 @@ class DemSystem {
 
   // neighbour list and per-entry data
   NeighbourList list_;
-  std::vector<int> incoming_start_, incoming_pair_;  // pairs where a particle is the partner j
   std::vector<LinearContactCoeffs> coeffs_;
   std::vector<Vec3> shear_;                  // per list entry
-  std::vector<Vec3> pair_force_, pair_arm_;  // per list entry (parallel reduction)
-  std::vector<unsigned char> pair_touch_;
   std::vector<Vec3> reference_;              // positions at the last build
+  std::vector<double> inv_mass_, inv_inertia_, gravity_mass_;  // refreshed at each build
+  bool any_local_damping_ = false;
   double skin_ = 0.0;
   bool list_valid_ = false;
   int builds_ = 0;
@@ -166,6 +171,8 @@ class DemSystem {
   // wall contact history: per wall, dense per particle; touch bits per particle
   std::vector<std::vector<Vec3>> wall_shear_;
   std::vector<std::uint32_t> wall_touch_;
+  std::vector<std::uint32_t> wall_candidates_;  // walls within r + skin at the last build
+  std::vector<double> plane_built_, cylinder_built_;  // plane offsets n.p and cylinder radii then
 
   // bond scratch (parallel evaluation, serial scatter)
   std::vector<Vec3> bond_force_, bond_arm_;
@@ -179,6 +186,7 @@ class DemSystem {
   std::vector<PlaneGeom> plane_geom_;
   std::vector<Sums> sums_;
   std::vector<LinearContactBatch> batch_;  // per thread scratch
+  std::vector<std::vector<Ghost>> ghosts_;  // per thread
   std::vector<WallLoad> wall_partial_;
 
   double time_ = 0.0;

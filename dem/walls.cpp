@@ -43,9 +43,10 @@ void validate(const CylinderWall& w, const std::string& what) {
 double servo_speed(const Servo& s, const WallLoad& load, double area, double dt) {
   const double error = s.target_stress - load.stress;  // > 0: push further into the particles
   double speed = 0.0;
-  if (load.stiffness > 0.0) {
-    // Gain bound: one step changes the stress by relaxation * error (quasi-static estimate).
-    const double gain = s.relaxation * area / (load.stiffness * dt);
+  const double response = load.stiffness * dt + load.damping;  // N/(m/s): force change per unit speed
+  if (response > 0.0) {
+    // Gain bound: one step removes the fraction `relaxation` of the stress error.
+    const double gain = s.relaxation * area / response;
     speed = gain * error;
   } else {
     speed = error > 0.0 ? s.max_velocity : (error < 0.0 ? -s.max_velocity : 0.0);

@@ -8,7 +8,9 @@ namespace flexmem::dem {
 
 // Drives a wall to a target compressive stress. Wall speed (along the wall normal into
 // the particles, or -dR/dt for a cylinder) = G (target - measured), with the gain bounded
-// for stability: G = relaxation * area / (sum of contact kn * dt), |speed| <= max_velocity.
+// for stability: a speed v changes the wall force within one step by (sum kn dt + sum cn) v
+// (springs and dashpots of its contacts), so G = relaxation * area / (sum kn dt + sum cn)
+// removes the fraction `relaxation` of the error per step; |speed| <= max_velocity.
 struct Servo {
   bool enabled = false;
   double target_stress = 0.0;   // Pa, >= 0
@@ -16,6 +18,8 @@ struct Servo {
   double max_velocity = 0.1;    // m/s, > 0
 };
 
+// Walls move by their velocity (or by editing point/radius); after changing a normal, an
+// axis or an axis point, call DemSystem::invalidate_neighbours().
 struct PlaneWall {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();       // m, a point on the plane
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();     // unit normal, pointing to the particle side
@@ -43,6 +47,7 @@ struct WallLoad {
   double normal_force = 0.0;    // N, compressive (pushing the wall outward) > 0
   double stress = 0.0;          // Pa, normal_force / area (cylinder: / (2 pi R h))
   double stiffness = 0.0;       // N/m, sum of kn of the wall's contacts (servo gain bound)
+  double damping = 0.0;         // N s/m, sum of normal dashpot coefficients of its contacts
   int contacts = 0;
 };
 

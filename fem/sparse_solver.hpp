@@ -11,8 +11,8 @@
 
 namespace flexmem::fem {
 
-// Fill-reducing ordering. nested_dissection (METIS on the graph) is the fast one for surface
-// meshes; automatic lets CHOLMOD try AMD and METIS and keep the better (slower analysis).
+// Fill-reducing ordering. metis (nested dissection) is the fast one for surface meshes;
+// automatic lets CHOLMOD try AMD and METIS and keep the better (slower analysis).
 enum class Ordering { automatic, amd, metis };
 
 class CholeskySolver {
@@ -23,7 +23,10 @@ class CholeskySolver {
   CholeskySolver& operator=(const CholeskySolver&) = delete;
 
   // Throws flexmem::Error if K is not positive definite (an unrestrained mechanism).
-  void factorize(const SparseMatrix& stiffness);
+  // With `groups` (group[i] = mesh node of dof i, dofs of a node contiguous or not) and the
+  // metis ordering, the nested dissection runs on the node graph, ~b^2 times smaller than the
+  // dof graph, and the node order is expanded to the dofs.
+  void factorize(const SparseMatrix& stiffness, const std::vector<int>* groups = nullptr);
   double analyse_seconds() const { return analyse_seconds_; }
   double factorize_seconds() const { return factorize_seconds_; }
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
@@ -31,6 +34,9 @@ class CholeskySolver {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  Ordering ordering_;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation_;  // identity unless grouped
+  bool permuted_ = false;
   double analyse_seconds_ = 0.0, factorize_seconds_ = 0.0;
 };
 
@@ -45,6 +51,6 @@ struct StaticSolution {
 // K u = f (K symmetric, full storage) with the prescribed dofs eliminated exactly.
 StaticSolution solve_static(const SparseMatrix& stiffness, const Eigen::VectorXd& load,
                             const std::vector<PrescribedDof>& prescribed,
-                            Ordering ordering = Ordering::metis);
+                            Ordering ordering = Ordering::metis, int dofs_per_node = 1);
 
 }  // namespace flexmem::fem

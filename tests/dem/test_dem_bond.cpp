@@ -93,7 +93,7 @@ TEST_CASE("bond strength: a bond pulled beyond its normal strength breaks and ca
   sys.add_particle({-2 * r, 0, 0}, r, 0, {-0.05, 0, 0});
   BondParams bp;
   bp.normal_stiffness = kn;
-  bp.normal_strength = kn * 1e-5;  // breaks at 10 um extension
+  bp.normal_strength = kn * 1e-6;  // breaks at 1 um extension (the free amplitude is 2.3 um)
   const std::array<std::array<int, 2>, 1> e{{{0, 1}}};
   sys.add_bonds(e, sys.add_bond_params(bp));
   const double dt = 1e-6;

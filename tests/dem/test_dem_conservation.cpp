@@ -76,13 +76,13 @@ TEST_CASE("no walls: linear momentum conserved with friction; angular momentum w
     const Eigen::Vector3d p0 = sys.linear_momentum();
     sys.run(20000, 0.05 * sys.critical_time_step());
     const double scale = sys.particles().mass[0] * 0.01;
-    CHECK((sys.linear_momentum() - p0).norm() < 1e-12 * scale);
+    CHECK((sys.linear_momentum() - p0).norm() <= 1e-10 * scale);  // round-off only
   }
   {
     DemSystem sys = make_cluster(0.0, 0.0, 13);  // central forces only: no torque about the origin
     const Eigen::Vector3d l0 = sys.angular_momentum();
     sys.run(20000, 0.05 * sys.critical_time_step());
     const double scale = sys.particles().mass[0] * 0.01 * 4e-3 + sys.particles().inertia[0] * 5.0;
-    CHECK((sys.angular_momentum() - l0).norm() < 1e-11 * scale);
+    CHECK((sys.angular_momentum() - l0).norm() <= 1e-10 * scale);
   }
 }

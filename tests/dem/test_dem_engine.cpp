@@ -36,7 +36,7 @@ DemSystem make_box(int threads, int n = 300, std::uint32_t seed = 5) {
     lo.normal = Eigen::Vector3d::Unit(a);
     hi.normal = -Eigen::Vector3d::Unit(a);
     hi.point = (a == 2 ? 2 * L : L) * Eigen::Vector3d::Unit(a);
-    lo.point = -1e-3 * Eigen::Vector3d::Unit(a);
+    lo.point = 0.8e-3 * Eigen::Vector3d::Unit(a);  // some particles start touching
     sys.add_plane_wall(lo);
     sys.add_plane_wall(hi);
   }
@@ -70,33 +70,48 @@ TEST_CASE("neighbour list holds exactly the pairs within r_i + r_j + skin", "[de
   CHECK(static_cast<int>(got.size()) == list.pairs());  // no duplicates
 }
 
-TEST_CASE("same case and thread count: bitwise identical; 1 and 2 threads agree bitwise", "[dem][determinism]") {
-  DemSystem a = make_box(1), b = make_box(1), c = make_box(2);
-  for (int s = 0; s < 3000; ++s) {
-    a.step(2e-6);
-    b.step(2e-6);
-    c.step(2e-6);
+TEST_CASE("same case and thread count: bitwise identical; 1 and 2 threads agree to round-off", "[dem][determinism]") {
+  // 3000 particles: above the serial threshold, so two threads really split the work.
+  DemSystem a = make_box(2, 3000), b = make_box(2, 3000), c = make_box(1, 3000);
+  for (int s = 0; s < 400; ++s) {
+    a.step(1e-6);
+    b.step(1e-6);
+    c.step(1e-6);
   }
-  REQUIRE(a.neighbour_builds() > 1);
+  REQUIRE(a.threads() == 2);
   REQUIRE(a.pair_contact_count() > 0);
   CHECK(same_bits(a.particles().position, b.particles().position));
+  CHECK(same_bits(a.particles().angular_velocity, b.particles().angular_velocity));
+  CHECK(a.energy().dissipated_friction == b.energy().dissipated_friction);
+  CHECK(a.plane_wall_load(4).normal_force == b.plane_wall_load(4).normal_force);
+  // another thread count only reorders a few sums at the ownership boundary
+  double worst = 0.0;
+  for (int i = 0; i < a.particles().size(); ++i)
+    worst = std::max(worst, (a.particles().velocity[i] - c.particles().velocity[i]).norm());
+  CHECK(worst < 1e-9);  // m/s, speeds are ~0.05 m/s
+}
+
+TEST_CASE("small systems: thread count changes nothing, bitwise", "[dem][determinism]") {
+  DemSystem a = make_box(1), c = make_box(2);
+  for (int s = 0; s < 3000; ++s) {
+    a.step(1e-6);
+    c.step(1e-6);
+  }
+  REQUIRE(a.neighbour_builds() > 1);
   CHECK(same_bits(a.particles().position, c.particles().position));
-  CHECK(same_bits(a.particles().angular_velocity, c.particles().angular_velocity));
-  CHECK(a.energy().dissipated_friction == c.energy().dissipated_friction);
-  CHECK(a.plane_wall_load(4).normal_force == c.plane_wall_load(4).normal_force);
 }
 
 TEST_CASE("checkpoint: get_state / put_state restarts bitwise identically", "[dem][checkpoint]") {
   DemSystem ref = make_box(1);
   DemSystem run = make_box(1);
-  ref.run(1500, 2e-6);
-  run.run(1500, 2e-6);
+  ref.run(1500, 1e-6);
+  run.run(1500, 1e-6);
   const DemState saved = run.get_state();
   REQUIRE(!saved.contacts.empty());
   REQUIRE(!saved.wall_contacts.empty());
-  ref.run(1500, 2e-6);
+  ref.run(1500, 1e-6);
   DemSystem restarted(saved);
-  restarted.run(1500, 2e-6);
+  restarted.run(1500, 1e-6);
   CHECK(same_bits(ref.particles().position, restarted.particles().position));
   CHECK(same_bits(ref.particles().velocity, restarted.particles().velocity));
   CHECK(ref.time() == restarted.time());
@@ -113,13 +128,16 @@ TEST_CASE("radial fixity keeps the radius; prescribed velocity is followed exact
   sys.particles().fixity[a] = fix_radial;
   sys.particles().fixity[b] = fix_translation;
   sys.particles().prescribed_velocity[b] = {0, 0, 0.25};
-  sys.particles().external_force[a] = {1e-3, 0, 0};  // radial push: resisted
+  sys.set_force_hook([a](Particles& p, double) {  // radial push every step: resisted
+    const Vec3 er = Vec3(p.position[a].x(), p.position[a].y(), 0).normalized();
+    p.force[a] += 1e-3 * er;
+  });
   const double dt = 1e-5;
   sys.run(1000, dt);
   const Vec3 xa = sys.particles().position[a];
   // v_r held at 0; tangential speed only changes direction, so the radius grows only O(dt^2)
-  // (each drift step moves tangentially: the radius grows by N (v dt)^2 / (2 R) = 2e-7 R only)
-  CHECK(std::hypot(xa.x(), xa.y()) == Approx(0.01).epsilon(1e-5));
+  // (each drift step moves tangentially: the radius grows by N (v dt)^2 / (2 R^2) = 2e-5 R only)
+  CHECK(std::hypot(xa.x(), xa.y()) == Approx(0.01).epsilon(5e-5));
   CHECK(std::atan2(xa.y(), xa.x()) * 0.01 == Approx(0.2 * 1000 * dt).epsilon(1e-4));  // arc length
   CHECK(xa.z() == Approx(0.1 * 1000 * dt - 0.5 * 9.81 * std::pow(1000 * dt, 2)).epsilon(1e-6));  // axial free
   CHECK(sys.particles().position[b].z() == Approx(0.25 * 1000 * dt).epsilon(1e-12));

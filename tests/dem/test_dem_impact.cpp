@@ -47,7 +47,8 @@ TEST_CASE("head-on impact: restitution and contact duration of the viscous linea
     const double meff = 0.5 * sphere_mass(1e-3, 2500.0);
     const double tc = std::numbers::pi / (std::sqrt(1e5 / meff) * std::sqrt(1.0 - beta * beta));
     INFO("beta " << beta << " e " << res.restitution << " vs " << e << ", tc " << res.duration << " vs " << tc);
-    CHECK(res.restitution == Approx(e).epsilon(2e-3));
+    // the dashpot sees the half-step velocity: O(wn dt) = 0.2 % error at beta = 0.6
+    CHECK(res.restitution == Approx(e).epsilon(4e-3));
     // contact start/end are resolved to one step (dt = 2e-3 / wn): 0.2 % of tc
     CHECK(res.duration == Approx(tc).epsilon(3e-3));
   }
@@ -60,8 +61,9 @@ TEST_CASE("head-on impact: elastic collision conserves energy and momentum", "[d
   sys.add_particle({1.05 * r, 0, 0}, 0.5 * r, 0, {-0.1, 0, 0});  // unequal masses
   const double e0 = sys.kinetic_energy();
   const Eigen::Vector3d p0 = sys.linear_momentum();
-  sys.run(20000, 2e-7);
+  sys.run(80000, 5e-8);  // wn dt = 0.015
   REQUIRE(sys.pair_contact_count() == 0);
+  INFO("kinetic energy " << sys.kinetic_energy() << " vs " << e0);
   CHECK(sys.kinetic_energy() == Approx(e0).epsilon(1e-4));
   CHECK((sys.linear_momentum() - p0).norm() <= 1e-12 * p0.norm() + 1e-20);
   // 1-D elastic collision: v1' = ((m1 - m2) v1 + 2 m2 v2) / (m1 + m2)

@@ -57,5 +57,7 @@ TEST_CASE("a blow-up stops with the particle and the step", "[dem][input]") {
   sys.add_particle({5e-3, 0, 0}, 1e-3, 0);
   sys.step(1e-6);
   sys.particles().external_force[1] = {std::numeric_limits<double>::infinity(), 0, 0};
-  CHECK_THROWS_WITH(sys.run(10, 1e-6), Contains("particle 1") && Contains("step 2"));
+  // velocity becomes infinite in step 2, the position in step 3, where the run stops
+  CHECK_THROWS_WITH(sys.run(10, 1e-6), Contains("particle 1") && Contains("step 3"));
+  CHECK(sys.step_count() == 2);
 }

@@ -2,7 +2,6 @@
 // servo does the same radially; prescribed wall velocity moves the wall.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <random>
 
 #include "dem_engine_fixtures.hpp"
 
@@ -27,18 +26,16 @@ TEST_CASE("servo plane wall reaches and holds a target stress on a packed box", 
   law.normal_damping_ratio = 0.5;
   law.shear_damping_ratio = 0.2;
   DemSystem sys = make_system(law);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(-0.05 * r, 0.05 * r);
+  // 4 x 4 x 4 simple cubic stack, laterally confined (columns cannot buckle), layers 0.1 r apart
   for (int k = 0; k < 4; ++k)
     for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i)
-        sys.add_particle({(i + 0.5) * 2 * r + jitter(rng), (j + 0.5) * 2 * r + jitter(rng), (k + 0.5) * 2.05 * r}, r, 0);
+      for (int i = 0; i < 4; ++i) sys.add_particle({(i + 0.5) * 2 * r, (j + 0.5) * 2 * r, (k + 0.5) * 2.1 * r}, r, 0);
   for (int a = 0; a < 2; ++a) {
     sys.add_plane_wall(plane(Eigen::Vector3d::Zero(), Eigen::Vector3d::Unit(a), L * L));
     sys.add_plane_wall(plane(L * Eigen::Vector3d::Unit(a), -Eigen::Vector3d::Unit(a), L * L));
   }
   sys.add_plane_wall(plane(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), L * L));
-  PlaneWall top = plane({0, 0, 4 * 2.05 * r + 0.5 * r}, -Eigen::Vector3d::UnitZ(), L * L);
+  PlaneWall top = plane({0, 0, 4 * 2.1 * r + 0.5 * r}, -Eigen::Vector3d::UnitZ(), L * L);
   const double target = 2e4;  // Pa: 1.28 N on the 8 mm x 8 mm top
   top.servo.enabled = true;
   top.servo.target_stress = target;

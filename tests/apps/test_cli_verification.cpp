@@ -1,0 +1,100 @@
+// CLI contract of `flexmem stiffness`, `verify` and `convergence`: exit codes, messages, outputs.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Run {
+  int code;
+  std::string output;
+};
+
+Run run(const std::string& args) {
+  const std::string cmd = std::string(FLEXMEM_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("flexmem stiffness prints Kn, Ks (Eq. 25) and the lattice check; --json", "[apps][stiffness]") {
+  const Run text = run("stiffness --youngs 1.25e6 --poisson 0.2 --thickness 6e-4");
+  REQUIRE(text.code == 0);
+  CHECK(text.output.find("541.26") != std::string::npos);  // Table 2 (t = 0.6 mm, see ERRATA)
+  CHECK(text.output.find("180.42") != std::string::npos);
+  const Run json = run("stiffness --youngs 1.25e6 --poisson 0.2 --thickness 3e-4 --json");
+  REQUIRE(json.code == 0);
+  CHECK(json.output.rfind("{\"normal_stiffness\": 270.6329", 0) == 0);
+  CHECK(json.output.find("\"shear_stiffness\": 90.2109") != std::string::npos);
+}
+
+TEST_CASE("flexmem stiffness / verify reject bad input with exit 1 or 2 and a clear message", "[apps][verify]") {
+  Run r = run("stiffness --poisson 0.4");
+  CHECK(r.code == 1);
+  CHECK(r.output.find("1/3") != std::string::npos);
+  CHECK(r.output.find("--model fem") != std::string::npos);
+  r = run("stiffness --youngs -5");
+  CHECK(r.code == 1);
+  CHECK(r.output.find("youngs") != std::string::npos);
+  CHECK(run("stiffness --thickness 0").code == 1);
+  CHECK(run("stiffness --poisson abc").code == 2);
+
+  const auto dir = fresh_dir("flexmem_cli_verify_bad");
+  CHECK(run("verify --load twist --out " + dir.string()).code == 2);
+  CHECK(run("verify --model ball --poisson 0.45 --ratio 8 --out " + dir.string()).code == 1);
+  CHECK(run("verify --model fem --force -1 --ratio 8 --out " + dir.string()).code == 1);
+  CHECK(run("verify --model fem --youngs 0 --ratio 8 --out " + dir.string()).code == 1);
+  CHECK(run("verify --model fem --mesh /nonexistent.msh --out " + dir.string()).code == 1);
+  CHECK(!std::filesystem::exists(dir / "summary.json"));
+  r = run("verify --model fem --ratio 8 --out /proc/flexmem-cannot-write");
+  CHECK(r.code == 1);
+  CHECK(r.output.find("/proc/flexmem-cannot-write") != std::string::npos);
+  // A file that is not a cylinder mesh.
+  const auto bogus = std::filesystem::temp_directory_path() / "flexmem_cli_bogus.msh";
+  std::ofstream(bogus) << "not a mesh\n";
+  CHECK(run("verify --model fem --mesh " + bogus.string() + " --out " + dir.string()).code == 1);
+  CHECK(!std::filesystem::exists(dir / "summary.json"));
+  std::filesystem::remove(bogus);
+}
+
+TEST_CASE("flexmem verify writes summary.json, profile.csv, result.h5 and result.xdmf", "[apps][verify]") {
+  const auto dir = fresh_dir("flexmem_cli_verify_ok");
+  const Run r = run("verify --load pressure --model ball --ratio 8 --out " + dir.string());
+  REQUIRE(r.code == 0);
+  CHECK(r.output.find("rel. error") != std::string::npos);
+  for (const char* f : {"summary.json", "profile.csv", "result.h5", "result.xdmf"}) CHECK(std::filesystem::exists(dir / f));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("flexmem convergence --quick writes convergence.csv with the documented header", "[apps][convergence]") {
+  const auto dir = fresh_dir("flexmem_cli_convergence");
+  const Run r = run("convergence --quick --out " + dir.string());
+  REQUIRE(r.code == 0);
+  std::ifstream in(dir / "convergence.csv");
+  std::string header;
+  std::getline(in, header);
+  CHECK(header == "ratio,actual_ratio,nodes,model,load,numeric,analytic,rel_error,analytic_nominal,rel_error_nominal,seconds");
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  CHECK(rows == 6);  // 3 ratios x (ball, fem)
+  CHECK(std::filesystem::exists(dir / "convergence.png"));
+  CHECK(run("convergence --models ball,plate --out " + dir.string()).code == 2);
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,145 @@
+// The triaxial procedure on a tiny specimen: consolidation reaches sigma_3 on every wall,
+// the membrane carries the cell pressure, a resumed run is bitwise the uninterrupted one,
+// and bad input stops with a message naming the cause.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "coupling/hdf5_file.hpp"
+#include "coupling/triaxial.hpp"
+#include "coupling/triaxial_case.hpp"
+#include "coupling/triaxial_output.hpp"
+#include "meshes/error.hpp"
+
+using namespace flexmem::coupling;
+
+namespace {
+
+// ~80 spheres and ~430 membrane balls, sheared to 1 %: a few seconds.
+TriaxialCase tiny_case(const std::string& boundary) {
+  TriaxialCase c = default_triaxial_case();
+  c.run.name = "tiny-" + boundary;
+  c.run.threads = 1;
+  c.test.boundary = boundary;
+  c.test.final_axial_strain = 0.01;
+  c.specimen.diameter = 0.02;
+  c.specimen.height = 0.04;
+  c.specimen.radius_min = 2.5e-3;
+  c.specimen.radius_max = 3.0e-3;
+  c.specimen.porosity = 0.45;
+  c.consolidation.growth_steps = 3000;
+  c.consolidation.check_interval = 100;
+  c.membrane.ball_radius = 1.5e-3;
+  c.membrane.extension = 0.003;
+  c.settle.min_steps = 200;
+  c.settle.max_steps = 3000;
+  c.output.strain_interval = 0.002;
+  c.output.snapshot_strains = {0.0, 0.01};
+  c.output.checkpoint_interval = 0.0;
+  c.output.progress_interval = 0.0;
+  return c;
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("flexmem-test-triaxial-" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TriaxialOptions quiet(const std::filesystem::path& dir, std::int64_t stop = -1) {
+  TriaxialOptions o;
+  o.out_dir = dir;
+  o.quiet = true;
+  o.stop_after_steps = stop;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all walls", "[triaxial_run]") {
+  const TriaxialCase c = tiny_case("rigid");
+  const auto dir = fresh_dir("rigid");
+  const TriaxialSummary s = run_triaxial(c, quiet(dir));
+  REQUIRE(s.finished);
+  const TriaxialRecord rec = read_record(H5File::open_read((dir / "triaxial.h5").string()), "");
+  const HistoryRow* last = nullptr;
+  for (const HistoryRow& r : rec.history)
+    if (r.stage == TriaxialStage::consolidate) last = &r;
+  REQUIRE(last != nullptr);
+  const double target = c.test.confining_stress, tol = c.consolidation.stress_tolerance;
+  CHECK(std::abs(last->wall_stress_top / target - 1.0) <= tol);
+  CHECK(std::abs(last->wall_stress_bottom / target - 1.0) <= tol);
+  CHECK(std::abs(last->wall_stress_lateral / target - 1.0) <= tol);
+  // Solids over the wall-bounded volume, independently of the driver's porosity column.
+  CHECK(last->porosity > 0.3);
+  CHECK(last->porosity < 0.6);
+  CHECK(s.final_axial_strain >= c.test.final_axial_strain);
+  // The rigid wall's servo keeps sigma_3 while shearing.
+  CHECK(rec.history.back().wall_stress_lateral == Approx(target).epsilon(0.15));
+  CHECK(rec.history.back().q > 0.0);
+}
+
+TEST_CASE("triaxial run: ball membrane carries the cell pressure; resume is bitwise", "[triaxial_run]") {
+  const TriaxialCase c = tiny_case("ball");
+  const auto whole = fresh_dir("ball-whole");
+  const TriaxialSummary a = run_triaxial(c, quiet(whole));
+  REQUIRE(a.finished);
+  CHECK(a.membrane_balls > 300);
+
+  const TriaxialRecord rec = read_record(H5File::open_read((whole / "triaxial.h5").string()), "");
+  // Start of shearing: isotropic (release servo) and the membrane's contact forces balance the
+  // applied pressure (membrane in equilibrium; 25 %: the lateral area is the mean cylinder's).
+  const HistoryRow* start = nullptr;
+  for (const HistoryRow& r : rec.history)
+    if (r.stage == TriaxialStage::shear && !start) start = &r;
+  REQUIRE(start != nullptr);
+  CHECK(start->axial_strain == 0.0);
+  CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
+  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
+  CHECK(start->volume_radial >= start->volume_divergence * (1 - 1e-12));  // |tetrahedra| only add
+  REQUIRE(rec.snapshots.size() == 2);
+  CHECK(rec.snapshots[0].membrane_position.size() == static_cast<std::size_t>(a.membrane_balls));
+  CHECK(std::filesystem::exists(whole / "triaxial.xdmf"));
+
+  // Interrupted twice (in consolidation and in the release stage), then resumed to the end.
+  const auto parts = fresh_dir("ball-parts");
+  CHECK_FALSE(run_triaxial(c, quiet(parts, 4000)).finished);
+  CHECK_FALSE(resume_triaxial(parts, quiet(parts, 9000)).finished);
+  const TriaxialSummary b = resume_triaxial(parts, quiet(parts));
+  REQUIRE(b.finished);
+  CHECK(b.steps == a.steps);
+  CHECK(slurp(parts / "history.csv") == slurp(whole / "history.csv"));
+  const TriaxialRecord rb = read_record(H5File::open_read((parts / "triaxial.h5").string()), "");
+  REQUIRE(rb.snapshots.size() == rec.snapshots.size());
+  CHECK(rb.snapshots.back().particle_position == rec.snapshots.back().particle_position);
+  CHECK(rb.snapshots.back().membrane_position == rec.snapshots.back().membrane_position);
+}
+
+TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
+  TriaxialCase c = tiny_case("rigid");
+  c.consolidation.max_steps = 300;  // far too few to reach sigma_3
+  try {
+    run_triaxial(c, quiet(fresh_dir("short")));
+    FAIL("no error");
+  } catch (const flexmem::Error& e) {
+    CHECK_THAT(e.what(), Catch::Contains("did not reach sigma_3") && Catch::Contains("consolidation.max_steps"));
+  }
+  c = tiny_case("rigid");
+  c.run.timestep = 1e-3;  // s, orders above the stable step
+  try {
+    run_triaxial(c, quiet(fresh_dir("dt")));
+    FAIL("no error");
+  } catch (const flexmem::Error& e) {
+    CHECK_THAT(e.what(), Catch::Contains("run.timestep") && Catch::Contains("stable limit"));
+  }
+  CHECK_THROWS_AS(resume_triaxial(fresh_dir("nothing"), quiet(fresh_dir("nothing"))), flexmem::Error);
+}
