@@ -207,8 +207,8 @@ class Run {
     const double critical = sys_->critical_time_step();
     if (st_.dt > 0.9 * critical) {
       if (case_.run.timestep > 0.0) {
-        throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s exceeds 0.9 x the critical estimate " +
-                    fmt("%.6g", critical) + " s reached at step " + std::to_string(sys_->step_count()));
+        throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s is above the stable limit: 0.9 x the critical estimate " +
+                    fmt("%.6g", critical) + " s at step " + std::to_string(sys_->step_count()) + "; use a smaller value or 0 (automatic)");
       }
       st_.dt = case_.run.timestep_fraction * critical;
       note("time step lowered to " + fmt("%.4g", st_.dt) + " s at step " + std::to_string(sys_->step_count()));
@@ -499,6 +499,11 @@ class Run {
       sys_->step(st_.dt);
     }
     if (st_.stage == TriaxialStage::install) {
+      const HistoryRow row = measure();
+      if (row.coordination < 2.0) {
+        note("warning: the specimen lost its contact network when the membrane replaced the wall (coordination " +
+             fmt("%.2f", row.coordination) + "): it is too loose to stand; lower specimen.consolidation_friction for a denser specimen");
+      }
       release_membrane();
       start_stage(TriaxialStage::release);
     } else {

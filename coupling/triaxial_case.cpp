@@ -87,7 +87,7 @@ std::vector<Parameter> make_table() {
   add("walls.shear_stiffness", "N/m", closed(0, 1e12), "wall-particle shear stiffness", [](TriaxialCase& c) { return &c.walls.shear_stiffness; });
   add("walls.platen_friction", "-", closed(0, 10), "platen-particle friction (end restraint)", [](TriaxialCase& c) { return &c.walls.platen_friction; });
   add("walls.cylinder_friction", "-", closed(0, 10), "rigid cylinder-particle friction", [](TriaxialCase& c) { return &c.walls.cylinder_friction; });
-  add("walls.damping_ratio", "-", closed_open(0, 1), "critical damping ratio of wall-particle contacts",
+  add("walls.damping_ratio", "-", closed_open(0, 1), "critical damping ratio of wall-particle contacts (the servos read the contact force: keep 0)",
       [](TriaxialCase& c) { return &c.walls.damping_ratio; });
   // [consolidation]
   add("consolidation.stress_tolerance", "-", open_closed(0, 0.5), "consolidated when every wall stress is within this relative error of sigma_3",

@@ -42,7 +42,7 @@ struct SpecimenParameters {
   double normal_stiffness = 2e6;        // N/m (Table 2)
   double shear_stiffness = 1e6;         // N/m (Table 2)
   double friction = 0.26;               // - (Table 2)
-  double consolidation_friction = 0.26; // -, during generation and consolidation
+  double consolidation_friction = 0.1;  // -, during generation and consolidation (density)
   double damping_ratio = 0.5;           // - (Table 2)
   double local_damping = 0.0;           // -, Cundall alpha
 };
@@ -52,13 +52,13 @@ struct WallParameters {
   double shear_stiffness = 1e6;         // N/m
   double platen_friction = 0.26;        // -
   double cylinder_friction = 0.0;       // -
-  double damping_ratio = 0.5;           // -
+  double damping_ratio = 0.0;           // -, a wall dashpot makes the servo chase its own velocity
 };
 
 struct ConsolidationParameters {
   double stress_tolerance = 0.02;       // -, relative, every wall
   double unbalanced_force_ratio = 0.02; // -
-  double servo_relaxation = 0.05;       // -, < ~0.3: contact damping feeds back
+  double servo_relaxation = 0.3;        // -
   double servo_max_velocity = 0.1;      // m/s
   std::int64_t max_steps = 400000;
   std::int64_t check_interval = 200;    // steps

@@ -9,8 +9,11 @@
 //   3. F, T = pair contacts, walls, gravity, external_force/torque, bonds, then the force hook
 //   4. local damping (kept in F, T); v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
 // Forces are reduced in a fixed order: the same case and thread count give bitwise
-// identical trajectories (systems under 2048 particles always run on one thread). Throws flexmem::Error on a non-finite position/velocity (naming the
-// particle and the step; the state is left as computed) and on dt above the critical estimate.
+// identical trajectories (systems under 2048 particles always run on one thread).
+// Throws flexmem::Error on a non-finite position (naming the particle and the step; the
+// state is left as computed) and on dt above the critical estimate.
+// Changing radius, mass, material, a wall normal/axis or adding particles through the
+// accessors needs invalidate_neighbours() (the add_* calls do it themselves).
 #include <array>
 #include <cstdint>
 #include <functional>

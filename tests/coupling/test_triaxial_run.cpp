@@ -17,24 +17,25 @@ using namespace flexmem::coupling;
 
 namespace {
 
-// ~80 spheres and ~430 membrane balls, sheared to 1 %: a few seconds.
+// ~260 spheres and ~600 membrane balls, sheared to 1 %: a few seconds.
 TriaxialCase tiny_case(const std::string& boundary) {
   TriaxialCase c = default_triaxial_case();
   c.run.name = "tiny-" + boundary;
   c.run.threads = 1;
   c.test.boundary = boundary;
   c.test.final_axial_strain = 0.01;
-  c.specimen.diameter = 0.02;
-  c.specimen.height = 0.04;
-  c.specimen.radius_min = 2.5e-3;
-  c.specimen.radius_max = 3.0e-3;
+  c.specimen.diameter = 0.024;
+  c.specimen.height = 0.048;
+  c.specimen.radius_min = 2.0e-3;
+  c.specimen.radius_max = 2.4e-3;
   c.specimen.porosity = 0.45;
+  c.consolidation.stress_tolerance = 0.05;
   c.consolidation.growth_steps = 3000;
   c.consolidation.check_interval = 100;
   c.membrane.ball_radius = 1.5e-3;
   c.membrane.extension = 0.003;
   c.settle.min_steps = 200;
-  c.settle.max_steps = 3000;
+  c.settle.max_steps = 6000;
   c.output.strain_interval = 0.002;
   c.output.snapshot_strains = {0.0, 0.01};
   c.output.checkpoint_interval = 0.0;
@@ -113,7 +114,7 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure; resume is bitw
   // Interrupted twice (in consolidation and in the release stage), then resumed to the end.
   const auto parts = fresh_dir("ball-parts");
   CHECK_FALSE(run_triaxial(c, quiet(parts, 4000)).finished);
-  CHECK_FALSE(resume_triaxial(parts, quiet(parts, 9000)).finished);
+  CHECK_FALSE(resume_triaxial(parts, quiet(parts, a.steps - 4000 - 3000)).finished);
   const TriaxialSummary b = resume_triaxial(parts, quiet(parts));
   REQUIRE(b.finished);
   CHECK(b.steps == a.steps);

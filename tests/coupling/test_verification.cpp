@@ -111,8 +111,9 @@ TEST_CASE("The answer does not depend on the restraint choice", "[coupling][veri
 }
 
 TEST_CASE("Clamped pressure: shell follows thin-shell theory, membranes keep the interior value", "[coupling][verify]") {
-  // R/r = 60 on a 30 mm high cylinder: bond 0.83 mm against a 2.1 mm bending boundary layer.
-  auto c = make_case(VerificationLoad::clamped_pressure, MembraneModel::shell, 60);
+  // R/r = 50 on a 30 mm high cylinder: bond 1 mm against a 2.1 mm bending boundary layer (at
+  // mid-height the two layers have decayed to 1e-3, so the membranes can be compared there).
+  auto c = make_case(VerificationLoad::clamped_pressure, MembraneModel::shell, 50);
   c.cylinder.height = 0.03;
   const auto shell = coupling::run_verification(c);
   CHECK(shell.rel_error == Approx(0.0).margin(2e-3));
