@@ -488,7 +488,7 @@ class Run {
         // release: the platens' servo brings sigma_1 to sigma_3 (the cell pressure on the cap).
         const double target = case_.test.confining_stress;
         const double axial_error = release ? std::max(std::abs(row.wall_stress_top - target), std::abs(row.wall_stress_bottom - target)) / target : 0.0;
-        if (s >= sp.min_steps && row.unbalanced_ratio <= sp.unbalanced_force_ratio && axial_error <= case_.consolidation.stress_tolerance) break;
+        if (s >= sp.min_steps && row.unbalanced_ratio <= sp.unbalanced_force_ratio && axial_error <= sp.stress_tolerance) break;
         if (s >= sp.max_steps) {
           note(std::string("warning: stage ") + stage_name(st_.stage) + " stopped at settle.max_steps = " +
                std::to_string(sp.max_steps) + " with unbalanced ratio " + fmt("%.3g", row.unbalanced_ratio) + " (target " +

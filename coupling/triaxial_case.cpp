@@ -120,7 +120,7 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.membrane.auto_density; });
   add("membrane.damping_ratio", "-", closed_open(0, 1), "critical damping ratio of the membrane bonds (Table 2: 0)",
       [](TriaxialCase& c) { return &c.membrane.damping_ratio; });
-  add("membrane.local_damping", "-", closed_open(0, 1), "Cundall local damping of the membrane balls",
+  add("membrane.local_damping", "-", closed_open(0, 1), "Cundall local damping of the membrane balls (Table 2 has no viscous damping; with none the membrane rings after release)",
       [](TriaxialCase& c) { return &c.membrane.local_damping; });
   add("membrane.contact_normal_stiffness", "N/m", open_closed(0, 1e12), "membrane ball-particle contact normal stiffness",
       [](TriaxialCase& c) { return &c.membrane.contact_normal_stiffness; });
@@ -135,6 +135,8 @@ std::vector<Parameter> make_table() {
   // [settle]
   add("settle.unbalanced_force_ratio", "-", open_closed(0, 1), "a settle stage ends when the unbalanced force ratio is below this",
       [](TriaxialCase& c) { return &c.settle.unbalanced_force_ratio; });
+  add("settle.stress_tolerance", "-", open_closed(0, 0.5), "release stage: also wait until both platen stresses are within this relative error of sigma_3",
+      [](TriaxialCase& c) { return &c.settle.stress_tolerance; });
   add("settle.min_steps", "steps", closed(0, 1e12), "at least this many steps per settle stage", [](TriaxialCase& c) { return &c.settle.min_steps; });
   add("settle.max_steps", "steps", closed(1, 1e12), "at most this many steps per settle stage (then a warning)",
       [](TriaxialCase& c) { return &c.settle.max_steps; });

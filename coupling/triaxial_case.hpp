@@ -76,7 +76,7 @@ struct MembraneParameters {
   double density = 2000.0;              // kg/m^3 (Table 2)
   bool auto_density = true;             // scale the membrane mass so it does not limit dt (§3.3.2)
   double damping_ratio = 0.0;           // -, bonds (Table 2)
-  double local_damping = 0.0;           // -, membrane balls
+  double local_damping = 0.3;           // -, membrane balls (undamped, the membrane rings)
   double contact_normal_stiffness = 2e6;  // N/m, membrane-specimen
   double contact_shear_stiffness = 1e6;   // N/m
   double contact_friction = 0.0;          // - (Table 2, membrane)
@@ -86,6 +86,7 @@ struct MembraneParameters {
 
 struct SettleParameters {
   double unbalanced_force_ratio = 0.02; // -
+  double stress_tolerance = 0.05;       // -, release: platen stresses vs sigma_3
   std::int64_t min_steps = 2000;
   std::int64_t max_steps = 40000;
 };

@@ -74,13 +74,32 @@ Eigen::SparseMatrix<double> bond_network_stiffness(const meshes::SurfaceMesh& me
     base[j + 1] = base[j] + static_cast<long long>(b * b) * static_cast<long long>(cols[j].size());
   }
   if (base.back() > std::numeric_limits<int>::max()) throw Error("ball network too large for 32-bit indices");
-  std::vector<double> values(static_cast<std::size_t>(base.back()), 0.0);
+  // The pattern is written straight into the matrix and the values accumulate in place.
+  const int n = static_cast<int>(cols.size()) * b;
+  Eigen::SparseMatrix<double> K(n, n);
+  K.resizeNonZeros(static_cast<Eigen::Index>(base.back()));
+  {
+    int* outer = K.outerIndexPtr();
+    int* inner = K.innerIndexPtr();
+    for (std::size_t j = 0; j < cols.size(); ++j) {
+      const int m = static_cast<int>(cols[j].size());
+      for (int c = 0; c < b; ++c) {
+        const long long start = base[j] + static_cast<long long>(c) * m * b;
+        outer[j * b + c] = static_cast<int>(start);
+        for (int q = 0; q < m; ++q)
+          for (int r = 0; r < b; ++r) inner[start + q * b + r] = cols[j][q] * b + r;
+      }
+    }
+    outer[n] = static_cast<int>(base.back());
+  }
+  double* values = K.valuePtr();
+  std::fill(values, values + base.back(), 0.0);
   auto add = [&](int i, int j, const Eigen::Matrix<double, 6, 6>& M) {
     const auto& col = cols[j];
     const long long pos = std::lower_bound(col.begin(), col.end(), i) - col.begin();
     const long long m = static_cast<long long>(col.size());
     for (int c = 0; c < b; ++c) {
-      double* v = values.data() + base[j] + c * m * b + pos * b;
+      double* v = values + base[j] + c * m * b + pos * b;
       for (int r = 0; r < b; ++r) v[r] += M(r, c);
     }
   };
@@ -103,20 +122,7 @@ Eigen::SparseMatrix<double> bond_network_stiffness(const meshes::SurfaceMesh& me
     add(i, j, k.block<6, 6>(0, 6));
     add(j, j, k.block<6, 6>(6, 6));
   }
-  const int n = static_cast<int>(cols.size()) * b;
-  std::vector<int> outer(static_cast<std::size_t>(n) + 1), inner(values.size());
-  for (std::size_t j = 0; j < cols.size(); ++j) {
-    const int m = static_cast<int>(cols[j].size());
-    for (int c = 0; c < b; ++c) {
-      const long long start = base[j] + static_cast<long long>(c) * m * b;
-      outer[j * b + c] = static_cast<int>(start);
-      for (int q = 0; q < m; ++q)
-        for (int r = 0; r < b; ++r) inner[start + q * b + r] = cols[j][q] * b + r;
-    }
-  }
-  outer[n] = static_cast<int>(values.size());
-  return Eigen::Map<const Eigen::SparseMatrix<double>>(n, n, static_cast<int>(values.size()), outer.data(),
-                                                       inner.data(), values.data());
+  return K;
 }
 
 double bond_network_energy(const meshes::SurfaceMesh& mesh, const BondNetworkParameters& p,

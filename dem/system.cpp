@@ -482,7 +482,7 @@ template <bool Track>
 
 // Walls, gravity and external load of particle i; wall loads go to this block's slots.
 template <bool Track>
-void DemSystem::particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s) {
+[[gnu::always_inline]] inline void DemSystem::particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s) {
   double* fp = p_.force[i].data();
   double* tp = p_.torque[i].data();
   double f[3] = {fp[0], fp[1], fp[2]};
@@ -538,7 +538,7 @@ void DemSystem::particle_loads(int i, double dt, bool update, WallLoad* loads, S
 
 // Local damping and the second half kick of particle i.
 template <bool Track>
-void DemSystem::finish_particle(int i, double dt, Sums& s) {
+[[gnu::always_inline]] inline void DemSystem::finish_particle(int i, double dt, Sums& s) {
   const double alpha = any_local_damping_ ? materials_[p_.material[i]].local_damping : 0.0;
   if (alpha > 0.0) {
     Vec3& f = p_.force[i];

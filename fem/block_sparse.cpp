@@ -18,23 +18,11 @@ BlockSparseBuilder::BlockSparseBuilder(const std::vector<std::vector<int>>& adja
     base_[j + 1] = base_[j] + b2 * static_cast<long long>(columns_[j].size());
   }
   if (base_.back() > std::numeric_limits<int>::max()) throw Error("stiffness matrix too large for 32-bit indices");
-  values_.assign(static_cast<std::size_t>(base_.back()), 0.0);
-}
-
-void BlockSparseBuilder::add(int i, int j, const Eigen::MatrixXd& M) {
-  const auto& col = columns_[j];
-  const auto it = std::lower_bound(col.begin(), col.end(), i);
-  assert(it != col.end() && *it == i);
-  const long long p = it - col.begin(), m = static_cast<long long>(col.size());
-  for (int c = 0; c < block_; ++c) {
-    double* v = values_.data() + base_[j] + c * m * block_ + p * block_;
-    for (int r = 0; r < block_; ++r) v[r] += M(r, c);
-  }
-}
-
-SparseMatrix BlockSparseBuilder::build() const {
   const int n = static_cast<int>(columns_.size()) * block_;
-  std::vector<int> outer(static_cast<std::size_t>(n) + 1), inner(values_.size());
+  matrix_.resize(n, n);
+  matrix_.resizeNonZeros(static_cast<Eigen::Index>(base_.back()));
+  int* outer = matrix_.outerIndexPtr();
+  int* inner = matrix_.innerIndexPtr();
   for (std::size_t j = 0; j < columns_.size(); ++j) {
     const int m = static_cast<int>(columns_[j].size());
     for (int c = 0; c < block_; ++c) {
@@ -44,9 +32,21 @@ SparseMatrix BlockSparseBuilder::build() const {
         for (int r = 0; r < block_; ++r) inner[start + p * block_ + r] = columns_[j][p] * block_ + r;
     }
   }
-  outer[n] = static_cast<int>(values_.size());
-  return Eigen::Map<const SparseMatrix>(n, n, static_cast<int>(values_.size()), outer.data(), inner.data(),
-                                        values_.data());
+  outer[n] = static_cast<int>(base_.back());
+  std::fill(matrix_.valuePtr(), matrix_.valuePtr() + base_.back(), 0.0);
 }
+
+void BlockSparseBuilder::add(int i, int j, const Eigen::MatrixXd& M) {
+  const auto& col = columns_[j];
+  const auto it = std::lower_bound(col.begin(), col.end(), i);
+  assert(it != col.end() && *it == i);
+  const long long p = it - col.begin(), m = static_cast<long long>(col.size());
+  for (int c = 0; c < block_; ++c) {
+    double* v = matrix_.valuePtr() + base_[j] + c * m * block_ + p * block_;
+    for (int r = 0; r < block_; ++r) v[r] += M(r, c);
+  }
+}
+
+SparseMatrix BlockSparseBuilder::build() { return std::move(matrix_); }
 
 }  // namespace flexmem::fem

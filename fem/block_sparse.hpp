@@ -18,14 +18,15 @@ class BlockSparseBuilder {
   // Adds M (block x block) to the block (row node i, column node j); i, j must be neighbours or equal.
   void add(int i, int j, const Eigen::MatrixXd& M);
 
-  SparseMatrix build() const;
+  // Hands over the assembled matrix (the builder is empty afterwards).
+  SparseMatrix build();
   int block() const { return block_; }
 
  private:
   int block_;
   std::vector<std::vector<int>> columns_;  // sorted row nodes of each column node (incl. itself)
   std::vector<long long> base_;             // first value index of each column node
-  std::vector<double> values_;
+  SparseMatrix matrix_;                     // pattern set up front, values accumulated in place
 };
 
 }  // namespace flexmem::fem
