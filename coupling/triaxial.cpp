@@ -458,6 +458,12 @@ class Run {
       }
       total *= factor;
     }
+    const double now = sys_->critical_time_step();
+    if (now < 0.98 * dt_specimen) {
+      note("the time step is limited by the specimen-membrane contacts (membrane.contact_normal_stiffness = " +
+           fmt("%.4g", case_.membrane.contact_normal_stiffness) + " N/m on particles touching several membrane balls), not by the "
+           "membrane's mass: critical estimate " + fmt("%.4g", now) + " s vs " + fmt("%.4g", dt_specimen) + " s for the specimen alone");
+    }
     return total;
   }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -23,9 +25,17 @@ Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Range closed_open(double lo, double hi) { return {lo, hi, false, true}; }
 Range open(double lo, double hi) { return {lo, hi, true, true}; }
 
-// Shortest text that reads back to the same double: a resumed run must see the identical case.
+// Shortest text that reads back to the same double (a resumed run must see the identical case),
+// in plain decimals for the magnitudes of a case file and in exponent form otherwise.
 std::string number(double v) {
   char buf[64];
+  const double a = std::abs(v);
+  if (std::isfinite(v) && a >= 1e-5 && a < 1e16) {
+    for (int digits = 0; digits <= 25; ++digits) {
+      std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+      if (std::strtod(buf, nullptr) == v) return buf;
+    }
+  }
   const auto result = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, result.ptr);
 }

@@ -68,7 +68,7 @@ TEST_CASE("triaxial case: unknown keys and sections name the key and the line", 
 TEST_CASE("triaxial case: out-of-range and wrongly typed values", "[triaxial_case]") {
   std::string e = error_of("[test]\n\n\nconfining_stress = -5.0\n");
   CHECK_THAT(e, Catch::Contains("case.toml:4:") && Catch::Contains("test.confining_stress = -5") &&
-                    Catch::Contains("(0, 1e+08]") && Catch::Contains("Pa"));
+                    Catch::Contains("(0, 100000000]") && Catch::Contains("Pa"));
   e = error_of("[specimen]\nfriction = -0.1\n");
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("specimen.friction = -0.1") && Catch::Contains("[0, 10]"));
   e = error_of("[specimen]\nparticle_count = 1.5\n");

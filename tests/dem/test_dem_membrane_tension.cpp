@@ -51,11 +51,11 @@ TEST_CASE("bonded-ball membrane under axial tension matches F H / (E A)", "[dem]
   const double expected = F * hex.height / (E * 2.0 * M_PI * hex.radius * t);  // dl = F H / (E A)
   INFO("elongation " << elongation() << " m vs F H / (E A) = " << expected << " m, "
                      << sys.bonds().size() << " bonds, " << sys.particles().size() << " balls");
-  CHECK(elongation() == Approx(expected).epsilon(1e-2));
+  CHECK(elongation() == Approx(expected).epsilon(5e-3));  // measured -0.20 % (chords vs arcs, r/R = 1/20)
   // lateral contraction: dR / R = -nu strain (plane stress, free hoop)
   int mid = 0;  // the ball nearest mid-height, away from both ends
   for (int i = 0; i < sys.particles().size(); ++i)
     if (std::abs(hex.mesh.nodes[i].z() - 0.5 * hex.height) < std::abs(hex.mesh.nodes[mid].z() - 0.5 * hex.height)) mid = i;
   const Vec3 xm = sys.particles().position[mid];
-  CHECK((std::hypot(xm.x(), xm.y()) - hex.radius) / hex.radius == Approx(-nu * strain).epsilon(5e-2));
+  CHECK((std::hypot(xm.x(), xm.y()) - hex.radius) / hex.radius == Approx(-nu * strain).epsilon(2e-2));  // measured +0.8 %
 }
