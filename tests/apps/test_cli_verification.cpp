@@ -34,7 +34,7 @@ std::filesystem::path fresh_dir(const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("flexmem stiffness prints Kn, Ks (Eq. 25) and the lattice check; --json", "[apps][stiffness]") {
+TEST_CASE("flexmem stiffness prints Kn, Ks (Eq. 25) and the lattice check, --json", "[apps][stiffness]") {
   const Run text = run("stiffness --youngs 1.25e6 --poisson 0.2 --thickness 6e-4");
   REQUIRE(text.code == 0);
   CHECK(text.output.find("541.26") != std::string::npos);  // Table 2 (t = 0.6 mm, see ERRATA)

@@ -140,7 +140,7 @@ TEST_CASE("Nominal bond length: rows at 2r bonds distort the lattice and the bal
   CHECK(std::abs(ball.rel_error) > 3 * std::abs(fem.rel_error));
 }
 
-TEST_CASE("Verification input errors name the parameter; outputs are complete files", "[coupling][verify]") {
+TEST_CASE("Verification input errors name the parameter, outputs are complete files", "[coupling][verify]") {
   auto c = make_case(VerificationLoad::tension, MembraneModel::ball, 10);
   c.poisson = 0.45;
   REQUIRE_THROWS_WITH(coupling::run_verification(c), Catch::Contains("poisson") && Catch::Contains("fem"));

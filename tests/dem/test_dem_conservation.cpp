@@ -70,7 +70,7 @@ TEST_CASE("undamped bonded cluster with contacts: energy drift over 1e5 steps", 
   CHECK(e.dissipated_friction == 0.0);
 }
 
-TEST_CASE("no walls: linear momentum conserved with friction; angular momentum with central forces", "[dem][energy]") {
+TEST_CASE("no walls: linear momentum conserved with friction, angular momentum with central forces", "[dem][energy]") {
   {
     DemSystem sys = make_cluster(5e4, 5e4, 11);  // shear springs on bonds and contacts
     const Eigen::Vector3d p0 = sys.linear_momentum();

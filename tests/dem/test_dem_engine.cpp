@@ -70,7 +70,7 @@ TEST_CASE("neighbour list holds exactly the pairs within r_i + r_j + skin", "[de
   CHECK(static_cast<int>(got.size()) == list.pairs());  // no duplicates
 }
 
-TEST_CASE("same case and thread count: bitwise identical; 1 and 2 threads agree to round-off", "[dem][determinism]") {
+TEST_CASE("same case and thread count: bitwise identical, 1 and 2 threads agree to round-off", "[dem][determinism]") {
   // 3000 particles: above the serial threshold, so two threads really split the work.
   DemSystem a = make_box(2, 3000), b = make_box(2, 3000), c = make_box(1, 3000);
   for (int s = 0; s < 400; ++s) {
@@ -119,7 +119,7 @@ TEST_CASE("checkpoint: get_state / put_state restarts bitwise identically", "[de
   CHECK(ref.energy().dissipated_viscous == restarted.energy().dissipated_viscous);
 }
 
-TEST_CASE("radial fixity keeps the radius; prescribed velocity is followed exactly", "[dem][fixity]") {
+TEST_CASE("radial fixity keeps the radius, prescribed velocity is followed exactly", "[dem][fixity]") {
   DemConfig cfg;
   cfg.gravity = {0, 0, -9.81};
   DemSystem sys = make_system(elastic_law(1e5), 2500.0, cfg);
@@ -144,7 +144,7 @@ TEST_CASE("radial fixity keeps the radius; prescribed velocity is followed exact
   CHECK(sys.particles().position[b].x() == 0.0);
 }
 
-TEST_CASE("density scaling scales inertia, not weight; gravity gives free fall", "[dem][gravity]") {
+TEST_CASE("density scaling scales inertia, not weight, gravity gives free fall", "[dem][gravity]") {
   DemConfig cfg;
   cfg.gravity = {0, 0, -9.81};
   DemSystem sys(cfg);

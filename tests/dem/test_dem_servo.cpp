@@ -57,7 +57,7 @@ TEST_CASE("servo plane wall reaches and holds a target stress on a packed box", 
   CHECK(sys.plane_wall_load(t).force.z() == Approx(target * L * L).epsilon(1e-2));  // pushed up (+z) by particles
 }
 
-TEST_CASE("servo cylinder wall reaches a target radial stress; prescribed velocity moves a plane", "[dem][servo]") {
+TEST_CASE("servo cylinder wall reaches a target radial stress, prescribed velocity moves a plane", "[dem][servo]") {
   const double r = 1e-3;
   LinearContactParams law = elastic_law(1e5, 0.0, 0.0);
   law.normal_damping_ratio = 0.6;
