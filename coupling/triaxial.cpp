@@ -35,7 +35,7 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 // The engine has no per-pair "no contact" switch: membrane-platen contacts get a stiffness
 // so small that their force (< 1e-10 N at cm overlaps) is nothing (issue 5: contacts off).
 constexpr double off_stiffness = 1e-9;
-constexpr std::int64_t radius_update_interval = 10;  // steps between radius-expansion updates
+constexpr std::int64_t update_interval = 10;  // steps between radius-expansion and platen-capture updates
 
 std::string fmt(const char* format, double a) {
   char buf[64];
@@ -225,7 +225,7 @@ class Run {
         add_row(measure());
         guard_time_step();
       }
-      if (s % radius_update_interval == 0 || s >= growth) set_growth(growth > 0 ? std::min(1.0, double(s) / growth) : 1.0);
+      if (s % update_interval == 0 || s >= growth) set_growth(growth > 0 ? std::min(1.0, double(s) / growth) : 1.0);
       if (s >= growth) break;
       sys_->step(st_.dt);
     }
@@ -484,7 +484,10 @@ class Run {
       const std::int64_t s = sys_->step_count() - st_.stage_start;
       const bool release = st_.stage == TriaxialStage::release;
       if (pressure_active()) update_pressure(s);
-      if (release) follow_platens();
+      if (release) {
+        if (s % update_interval == 0) capture_by_platens();
+        follow_platens();
+      }
       if (s % case_.consolidation.check_interval == 0) {
         if (release) update_platen_area();
         guard_time_step();
@@ -526,6 +529,25 @@ class Run {
     for (int k : st_.band) {
       const int id = st_.membrane_first + k;
       p.prescribed_velocity[id] = p.position[id].z() < mid ? vb : vt;
+    }
+  }
+
+  // A free membrane ball that a moving platen has passed lies against the cap's side in the real cell
+  // (the model has no cap side and no membrane-platen contact): it joins that platen's clamped band.
+  // Without this, pressure pushed such balls into the cap region and a paper-size T1 blew up at 6 %.
+  void capture_by_platens() {
+    dem::Particles& p = sys_->particles();
+    const double zb = bottom_z(), zt = top_z();
+    std::vector<char> clamped(st_.membrane_count, 0);
+    for (int k : st_.band) clamped[k] = 1;
+    for (int k = 0; k < st_.membrane_count; ++k) {
+      if (clamped[k]) continue;
+      const int id = st_.membrane_first + k;
+      const double z = p.position[id].z();
+      if (z > zb && z < zt) continue;
+      p.fixity[id] = dem::fix_translation;
+      p.prescribed_velocity[id] = sys_->plane_wall(z <= zb ? st_.bottom : st_.top).velocity;
+      st_.band.push_back(k);
     }
   }
 
@@ -576,12 +598,8 @@ class Run {
         const int id = st_.membrane_first + k;
         p.prescribed_velocity[id] = Vec3(0, 0, p.position[id].z() < mid ? v : -v);
       }
-      // Penetration into the surface voids adds contacts: keep the membrane off the time step.
-      if (case_.membrane.auto_density) {
-        const double factor = raise_membrane_mass(st_.specimen_critical_dt);
-        st_.membrane_density_scale *= factor;
-        if (factor > 1.0) note("membrane mass raised x" + fmt("%.3g", factor) + " before shearing (density scale now " + fmt("%.4g", st_.membrane_density_scale) + ")");
-      }
+      // No second mass raise here: a paper-size T1 whose membrane mass was raised x2.8 at this point blew
+      // up twice while shearing (4-6 % strain); the default case without it did not.
     } else {
       update_wall_geometry();  // rigid: the cylinder servo keeps sigma_3 (it never stopped)
     }
@@ -602,6 +620,7 @@ class Run {
     for (;;) {
       if (!poll()) return false;
       const std::int64_t s = sys_->step_count() - st_.stage_start;
+      if (membrane_on() && s % update_interval == 0) capture_by_platens();
       if (pressure_active()) update_pressure(s);
       if (!membrane_on() && s % case_.consolidation.check_interval == 0) update_wall_geometry();
       const double strain = dem::axial_strain(st_.H0, top_z() - bottom_z());

@@ -82,7 +82,7 @@ def snapshots(run_dir):
             g = f["snapshots"][key]
             item = {"strain": float(g.attrs.get("axial_strain", np.nan))}
             for name in ("pdf/bin_edges", "pdf/density", "profile/z", "profile/radius"):
-                if name in g:
+                if name in g and g[name].size > 0:  # the rigid boundary has no membrane profile
                     item[name] = np.array(g[name])
             out.append(item)
     return out
