@@ -89,7 +89,7 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   CHECK(rec.history.back().q > 0.0);
 }
 
-TEST_CASE("triaxial run: ball membrane carries the cell pressure; resume is bitwise", "[triaxial_run]") {
+TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
   const TriaxialCase c = tiny_case("ball");
   const auto whole = fresh_dir("ball-whole");
   const TriaxialSummary a = run_triaxial(c, quiet(whole));
