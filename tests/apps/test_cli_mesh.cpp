@@ -1,30 +1,16 @@
 // The command line: exit codes and messages for `flexmem mesh` and the top level.
 #include <catch2/catch.hpp>
 
-#include <cstdio>
+#include "run_flexmem.hpp"
+
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
+
+using flexmem::testing::run_flexmem;
+using Result = flexmem::testing::CliResult;
 
 namespace {
-
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run(const std::string& arguments) {
-  const std::string command = std::string(FLEXMEM_BINARY) + " " + arguments + " 2>&1";
-  Result result{-1, {}};
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) result.output += buffer;
-  const int status = pclose(pipe);
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
+Result run(const std::string& arguments) { return run_flexmem(arguments); }
 }  // namespace
 
 TEST_CASE("cli: help and version exit 0", "[apps]") {

@@ -1,32 +1,15 @@
 // `flexmem triaxial`: the resolved case, errors naming the key and line, exit codes.
 #include <catch2/catch.hpp>
 
+#include "run_flexmem.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 
-namespace {
-
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run_flexmem(const std::string& arguments) {
-  const std::string command = std::string(FLEXMEM_BINARY) + " " + arguments + " 2>&1";
-  Result result{-1, {}};
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) result.output += buffer;
-  const int status = pclose(pipe);
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-}  // namespace
+using flexmem::testing::run_flexmem;
+using Result = flexmem::testing::CliResult;
 
 TEST_CASE("cli triaxial: --print-case echoes every key of a paper case", "[apps][triaxial]") {
   const Result r = run_flexmem("triaxial " FLEXMEM_SOURCE_DIR "/cases/T2-rigid.toml --print-case");

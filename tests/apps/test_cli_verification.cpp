@@ -1,7 +1,7 @@
 // CLI contract of `flexmem stiffness`, `verify` and `convergence`: exit codes, messages, outputs.
-#include <sys/wait.h>
-
 #include <catch2/catch.hpp>
+
+#include "run_flexmem.hpp"
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,21 +10,8 @@
 
 namespace {
 
-struct Run {
-  int code;
-  std::string output;
-};
-
-Run run(const std::string& args) {
-  const std::string cmd = std::string(FLEXMEM_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, pipe)) out += buf;
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Run = flexmem::testing::CliResult;
+Run run(const std::string& args) { return flexmem::testing::run_flexmem(args); }
 
 std::filesystem::path fresh_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / name;
