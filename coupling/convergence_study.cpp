@@ -52,7 +52,8 @@ std::vector<ConvergenceRow> run_convergence_study(const ConvergenceStudy& study,
                                                   const std::function<void(const ConvergenceRow&)>& progress) {
   if (study.ratios.empty() || study.models.empty() || study.loads.empty())
     throw Error("convergence: ratios, models and loads must each name at least one entry");
-  // Validate every case before any work or output.
+  // Every case of the study, validated before any work or output.
+  std::vector<VerificationCase> cases;
   for (double ratio : study.ratios) {
     for (MembraneModel m : study.models) {
       for (VerificationLoad l : study.loads) {
@@ -62,27 +63,19 @@ std::vector<ConvergenceRow> run_convergence_study(const ConvergenceStudy& study,
         c.model = m;
         c.load = l;
         validate(c);
+        cases.push_back(c);
       }
     }
   }
   ensure_writable_directory(dir);
   std::vector<ConvergenceRow> rows;
-  for (double ratio : study.ratios) {
-    for (MembraneModel m : study.models) {
-      for (VerificationLoad l : study.loads) {
-        VerificationCase c = study.base;
-        c.cylinder.ratio = ratio;
-        c.cylinder.ball_radius.reset();
-        c.model = m;
-        c.load = l;
-        ConvergenceRow row{ratio, m, l, run_verification(c)};
-        row.result.mesh = {};
-        row.result.displacements.clear();
-        row.result.displacements.shrink_to_fit();
-        if (progress) progress(row);
-        rows.push_back(std::move(row));
-      }
-    }
+  for (const VerificationCase& c : cases) {
+    ConvergenceRow row{c.cylinder.ratio, c.model, c.load, run_verification(c)};
+    row.result.mesh = {};
+    row.result.displacements.clear();
+    row.result.displacements.shrink_to_fit();
+    if (progress) progress(row);
+    rows.push_back(std::move(row));
   }
   write_file_atomically(dir / "convergence.csv", convergence_csv(rows));
   if (study.plot) plot_convergence(dir / "convergence.csv", dir / "convergence.png");
