@@ -3,18 +3,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "dem/validate_value.hpp"
 #include "meshes/error.hpp"
 
 namespace flexmem::dem {
 namespace {
-
-void require_positive(const char* name, double value, const char* unit) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream msg;
-    msg << name << " = " << value << " " << unit << " is invalid: it must be a finite number > 0";
-    throw Error(msg.str());
-  }
-}
 
 // Voigt rows of a bond: du_n / L = a . eps and du_s / L = b . eps (tangent s = n rotated by +90 deg).
 Eigen::Vector3d normal_row(const Eigen::Vector2d& n) { return {n.x() * n.x(), n.y() * n.y(), n.x() * n.y()}; }
@@ -26,8 +19,8 @@ Eigen::Vector3d shear_row(const Eigen::Vector2d& n) {
 }  // namespace
 
 void validate_ball_membrane(double E, double nu, double t) {
-  require_positive("youngs", E, "Pa");
-  require_positive("thickness", t, "m");
+  require_positive("membrane", "youngs", E, "Pa");
+  require_positive("membrane", "thickness", t, "m");
   if (!std::isfinite(nu) || nu <= -1.0 || nu > 1.0 / 3.0) {
     std::ostringstream msg;
     msg << "poisson = " << nu
@@ -55,8 +48,8 @@ PlaneElasticity plane_stress_elasticity(double E, double nu) {
 }
 
 PlaneElasticity lattice_elasticity(double kn, double ks, double t, double L, double orientation) {
-  require_positive("thickness", t, "m");
-  require_positive("bond-length", L, "m");
+  require_positive("membrane", "thickness", t, "m");
+  require_positive("membrane", "bond-length", L, "m");
   const double cell_volume = std::sqrt(3.0) / 2.0 * L * L * t;  // Eq. 13 with L = 2r
   PlaneElasticity C = PlaneElasticity::Zero();
   for (int c = 0; c < 6; ++c) {
