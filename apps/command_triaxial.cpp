@@ -6,6 +6,7 @@
 #include <string>
 
 #include "apps/commands.hpp"
+#include "coupling/plot_script.hpp"
 #include "coupling/triaxial.hpp"
 #include "coupling/triaxial_case.hpp"
 #include "meshes/error.hpp"
@@ -22,29 +23,12 @@ struct TriaxialCommandOptions {
   int threads = -1;
 };
 
-// scripts/plot_triaxial.py next to the working directory or above the executable (build trees).
-std::filesystem::path find_plot_script() {
-  if (const char* env = std::getenv("FLEXMEM_SCRIPTS_DIR")) return std::filesystem::path(env) / "plot_triaxial.py";
-  std::vector<std::filesystem::path> places{std::filesystem::current_path()};
-  std::error_code ec;
-  auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  for (int up = 0; !ec && up < 4 && exe.has_parent_path(); ++up) places.push_back(exe = exe.parent_path());
-  for (const auto& p : places)
-    if (std::filesystem::exists(p / "scripts" / "plot_triaxial.py")) return p / "scripts" / "plot_triaxial.py";
-  return {};
-}
-
 void make_figures(const std::filesystem::path& dir) {
-  const std::filesystem::path script = find_plot_script();
-  if (script.empty()) {
-    std::printf("figures: scripts/plot_triaxial.py not found; run /usr/bin/python3 scripts/plot_triaxial.py %s\n", dir.c_str());
-    return;
-  }
-  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "' > /dev/null";
-  if (std::system(command.c_str()) != 0) {
-    std::printf("figures: '%s' failed (needs /usr/bin/python3 with h5py and matplotlib)\n", command.c_str());
-  } else {
+  try {
+    coupling::run_plot_script("plot_triaxial.py", {dir.string()});
     std::printf("figures: PNGs written to %s\n", dir.c_str());
+  } catch (const Error& e) {
+    std::printf("figures: %s\n", e.what());  // the run's data is complete without them
   }
 }
 
@@ -55,7 +39,7 @@ void print_summary(const coupling::TriaxialSummary& s, const std::filesystem::pa
                 "; continue with: flexmem triaxial --resume " + dir.string());
   }
   std::printf("triaxial run finished: %s\n", dir.c_str());
-  std::printf("  particles %lld, membrane balls %lld, steps %lld, time step %.4g s\n", static_cast<long long>(s.particles),
+  std::printf("  particles %lld, membrane balls or nodes %lld, steps %lld, time step %.4g s\n", static_cast<long long>(s.particles),
               static_cast<long long>(s.membrane_balls), static_cast<long long>(s.steps), s.time_step);
   std::printf("  consolidated porosity %.4f, coordination number %.3f\n", s.consolidated_porosity, s.consolidated_coordination);
   std::printf("  final axial strain %.2f %%, q %.2f kPa (peak %.2f kPa), volumetric strain %.3f %%\n", 100 * s.final_axial_strain,

@@ -12,5 +12,6 @@ void add_stiffness_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
 void add_convergence_command(CLI::App& app);
 void add_triaxial_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 
 }  // namespace flexmem::apps

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   flexmem::apps::add_verify_command(app);
   flexmem::apps::add_convergence_command(app);
   flexmem::apps::add_triaxial_command(app);
+  flexmem::apps::add_compare_command(app);
 
   try {
     app.parse(argc, argv);

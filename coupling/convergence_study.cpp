@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "coupling/atomic_file.hpp"
+#include "coupling/plot_script.hpp"
 #include "meshes/error.hpp"
 
 namespace flexmem::coupling {
@@ -14,12 +15,6 @@ std::string number(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
 }
 
 }  // namespace
@@ -39,13 +34,7 @@ std::string convergence_csv(const std::vector<ConvergenceRow>& rows) {
 }
 
 void plot_convergence(const std::filesystem::path& csv, const std::filesystem::path& png) {
-  // The script sits in the source tree beside this file's folder (no install step).
-  const std::filesystem::path script =
-      std::filesystem::path(__FILE__).parent_path().parent_path() / "scripts" / "plot_convergence.py";
-  if (!std::filesystem::exists(script)) throw Error("plot script not found: " + script.string());
-  const std::string cmd = "/usr/bin/python3 " + shell_quote(script.string()) + " " + shell_quote(csv.string()) + " " +
-                          shell_quote(png.string()) + " > /dev/null";
-  if (std::system(cmd.c_str()) != 0) throw Error("plotting failed: " + cmd);
+  run_plot_script("plot_convergence.py", {csv.string(), png.string()});
 }
 
 std::vector<ConvergenceRow> run_convergence_study(const ConvergenceStudy& study, const std::filesystem::path& dir,

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "meshes/error.hpp"
 
 namespace flexmem::coupling {
 
@@ -15,9 +18,19 @@ CoupledMembraneSystem::CoupledMembraneSystem(dem::DemSystem& dem, fem::ExplicitM
     const bool after_drift = dem_.step_count() != steps_before_;
     for (auto& f : membrane_.external_force()) f.setZero();
     contacts_.apply(p, membrane_, after_drift ? dt_ : 0.0);
+    contact_reactions_ = membrane_.external_force();
     if (loads_) loads_(membrane_);
     strain_energy_ = membrane_.compute_forces();
   });
+}
+
+void CoupledMembraneSystem::set_state(const CoupledMembraneState& s) {
+  if (s.contact_reactions.size() != membrane_.positions().size() && !s.contact_reactions.empty())
+    throw Error("coupled membrane state: " + std::to_string(s.contact_reactions.size()) + " contact reactions for " +
+                std::to_string(membrane_.positions().size()) + " nodes");
+  started_ = s.started;
+  contact_reactions_ = s.contact_reactions;
+  strain_energy_ = s.strain_energy;
 }
 
 void CoupledMembraneSystem::step(double dt) {

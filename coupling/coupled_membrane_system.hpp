@@ -7,12 +7,22 @@
 // the sphere-membrane contact estimate.
 #include <cstdint>
 #include <functional>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "coupling/membrane_contact.hpp"
 #include "dem/system.hpp"
 #include "fem/explicit_membrane.hpp"
 
 namespace flexmem::coupling {
+
+// The coupling's own evolving part, for checkpoints (the DEM, membrane and contacts keep theirs).
+struct CoupledMembraneState {
+  bool started = false;
+  std::vector<Eigen::Vector3d> contact_reactions;  // N per membrane node, of the last force evaluation
+  double strain_energy = 0.0;
+};
 
 class CoupledMembraneSystem {
  public:
@@ -31,6 +41,11 @@ class CoupledMembraneSystem {
   // min(DEM estimate, membrane elements, sphere-membrane contact springs), s.
   double critical_time_step();
   double membrane_strain_energy() const { return strain_energy_; }
+  // Forces the particles exert on each membrane node through contact, last evaluation, N.
+  const std::vector<Eigen::Vector3d>& contact_reactions() const { return contact_reactions_; }
+
+  CoupledMembraneState state() const { return {started_, contact_reactions_, strain_energy_}; }
+  void set_state(const CoupledMembraneState& s);
 
  private:
   dem::DemSystem& dem_;
@@ -39,6 +54,7 @@ class CoupledMembraneSystem {
   MembraneLoads loads_;
   double dt_ = 0.0;
   double strain_energy_ = 0.0;
+  std::vector<Eigen::Vector3d> contact_reactions_;
   std::int64_t steps_before_ = 0;
   bool started_ = false;
 };

@@ -28,6 +28,34 @@ void MembraneContacts::rebuild_bins(const std::vector<Eigen::Vector3d>& nodes) {
   ++stats_.bin_builds;
 }
 
+MembraneContactState MembraneContacts::state() const {
+  MembraneContactState s;
+  s.bins_built_at = built_at_;
+  for (std::size_t i = 0; i < history_.size(); ++i)
+    for (const History& h : history_[i]) {
+      s.history_particle.push_back(static_cast<int>(i));
+      s.history_point.push_back(h.point);
+      s.history_shear.push_back(h.shear);
+    }
+  return s;
+}
+
+void MembraneContacts::set_state(const MembraneContactState& s) {
+  if (s.bins_built_at.size() != built_at_.size() || s.history_point.size() != s.history_particle.size() ||
+      s.history_shear.size() != s.history_particle.size()) {
+    throw Error("membrane contact state does not match the membrane mesh (" + std::to_string(s.bins_built_at.size()) +
+                " nodes vs " + std::to_string(built_at_.size()) + ")");
+  }
+  rebuild_bins(s.bins_built_at);
+  history_.clear();
+  for (std::size_t k = 0; k < s.history_particle.size(); ++k) {
+    const int i = s.history_particle[k];
+    if (i < 0) throw Error("membrane contact state: negative particle id");
+    if (history_.size() <= static_cast<std::size_t>(i)) history_.resize(i + 1);
+    history_[i].push_back({s.history_point[k], s.history_shear[k]});
+  }
+}
+
 int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, double dt) {
   const auto& nodes = membrane.positions();
   double moved = 0.0;

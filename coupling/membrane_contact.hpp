@@ -22,6 +22,13 @@ struct MembraneContactParams {
   double skin = 0.0;             // m, > 0: nodes may move this far before the triangle bins are rebuilt
 };
 
+// The evolving part (shear springs and the positions the bins were built at), for checkpoints.
+struct MembraneContactState {
+  std::vector<Eigen::Vector3d> bins_built_at;
+  std::vector<int> history_particle;  // one entry per spring
+  std::vector<Eigen::Vector3d> history_point, history_shear;
+};
+
 class MembraneContacts {
  public:
   // `max_particle_radius` bounds every sphere that will be tested (m).
@@ -39,6 +46,9 @@ class MembraneContacts {
   };
   const Stats& stats() const { return stats_; }
   const MembraneContactParams& params() const { return params_; }
+
+  MembraneContactState state() const;
+  void set_state(const MembraneContactState& state);  // rebuilds the bins where they were built
 
  private:
   void rebuild_bins(const std::vector<Eigen::Vector3d>& nodes);

@@ -12,6 +12,7 @@
 #include "coupling/atomic_file.hpp"
 #include "coupling/stop_signal.hpp"
 #include "coupling/triaxial_checkpoint.hpp"
+#include "coupling/triaxial_fem_membrane.hpp"
 #include "coupling/triaxial_output.hpp"
 #include "dem/fabric.hpp"
 #include "dem/membrane_pressure.hpp"
@@ -61,10 +62,20 @@ class Run {
     options_.out_dir = dir;
     TriaxialCheckpoint cp = read_triaxial_checkpoint(dir / checkpoint_file_name);
     case_ = parse_triaxial_case(cp.record.case_toml, (dir / "checkpoint.h5:/record/case").string());
-    record_ = std::move(cp.record);
-    st_ = cp.driver;
-    sys_ = std::make_unique<dem::DemSystem>(cp.dem);
+    restore(std::move(cp));
     note("resumed at step " + std::to_string(sys_->step_count()) + " (stage " + stage_name(st_.stage) + ")");
+  }
+
+  // A new run in options.out_dir that starts from a consolidated specimen with another boundary.
+  Run(TriaxialCheckpoint cp, const TriaxialCase& c, const TriaxialOptions& o) : case_(c), options_(o) {
+    validate(case_);
+    if (cp.driver.stage != TriaxialStage::consolidated)
+      throw Error(std::string("branching needs a checkpoint of a consolidated specimen; this one is in stage ") + stage_name(cp.driver.stage));
+    ensure_writable_directory(options_.out_dir);
+    cp.record.name = case_.run.name;
+    cp.record.case_toml = to_toml(case_);
+    restore(std::move(cp));
+    note("continuing from the consolidated specimen with boundary = " + case_.test.boundary);
   }
 
   TriaxialSummary execute() {
@@ -81,6 +92,7 @@ class Run {
         switch (st_.stage) {
           case TriaxialStage::generate: completed = generate(); break;
           case TriaxialStage::consolidate: completed = consolidate(); break;
+          case TriaxialStage::consolidated: completed = start_boundary(); break;
           case TriaxialStage::install:
           case TriaxialStage::release: completed = settle(); break;
           case TriaxialStage::shear: completed = shear(); break;
@@ -88,10 +100,16 @@ class Run {
         }
         if (!completed) return interrupted();
         checkpoint();
+        if (options_.stop_when_consolidated && st_.stage == TriaxialStage::consolidated) {
+          write_triaxial_files(options_.out_dir, record_);
+          return summary(false);
+        }
       }
     } catch (const Error& e) {
-      // Keep everything measured so far; the message says where the run stopped.
+      // Keep everything measured so far, with a last snapshot of the failed state to look at.
       try {
+        const bool sheared = st_.stage == TriaxialStage::shear;
+        record_.snapshots.push_back(take_snapshot(sheared ? dem::axial_strain(st_.H0, top_z() - bottom_z()) : nan));
         write_triaxial_files(options_.out_dir, record_);
       } catch (const Error&) {
       }
@@ -104,6 +122,20 @@ class Run {
 
  private:
   // ------------------------------------------------------------------ set-up
+  void restore(TriaxialCheckpoint cp) {
+    record_ = std::move(cp.record);
+    st_ = cp.driver;
+    sys_ = std::make_unique<dem::DemSystem>(cp.dem);
+    if (cp.fem) {
+      meshes::SurfaceMesh mesh;
+      mesh.nodes = cp.fem->reference;
+      mesh.triangles = record_.membrane_triangles;
+      fem_ = std::make_unique<TriaxialFemMembrane>(*sys_, mesh, fem_params(st_.membrane_density_scale), fem_contact_params(),
+                                                   case_.specimen.radius_max);
+      fem_->restore(*cp.fem);
+    }
+  }
+
   void start_fresh() {
     dem::DemConfig config;
     config.threads = static_cast<int>(case_.run.threads);
@@ -120,7 +152,7 @@ class Run {
     set_specimen_friction(s.consolidation_friction);
     sys_->set_contact(st_.mat_platen, st_.mat_specimen, wall_contact(case_.walls.platen_friction));
     sys_->set_contact(st_.mat_cylinder, st_.mat_specimen, wall_contact(case_.walls.cylinder_friction));
-    if (ball()) add_membrane_material();
+    add_membrane_material();  // for every boundary, so one consolidated specimen serves all (flexmem compare)
 
     // Random sequential addition at reduced radii (solid fraction <= 0.25), then radius expansion.
     dem::SeededRandom rng(static_cast<std::uint64_t>(case_.run.seed));
@@ -180,14 +212,27 @@ class Run {
   void set_specimen_friction(double friction) { sys_->set_contact(st_.mat_specimen, st_.mat_specimen, specimen_contact(friction)); }
 
   bool ball() const { return case_.test.boundary == "ball"; }
-  bool membrane_on() const { return st_.membrane_first >= 0; }
+  bool fem() const { return case_.test.boundary == "fem"; }
+  bool ball_on() const { return st_.membrane_first >= 0; }      // membrane balls are particles
+  bool membrane_on() const { return ball_on() || fem_ != nullptr; }
+  // The membrane's contact surface lies this far inside its node positions (ball radius or t / 2).
+  double surface_offset() const { return fem_ ? 0.5 * case_.membrane.thickness : st_.membrane_ball_radius; }
+
+  void advance() {
+    if (fem_) {
+      fem_->step(st_.dt);
+    } else {
+      sys_->step(st_.dt);
+    }
+  }
+  double critical_time_step() { return fem_ ? fem_->critical_time_step() : sys_->critical_time_step(); }
   double bottom_z() const { return sys_->plane_wall(st_.bottom).point.z(); }
   double top_z() const { return sys_->plane_wall(st_.top).point.z(); }
   double wall_radius() const { return sys_->cylinder_wall(st_.cylinder).radius; }
 
   // Time step = fraction x the engine's critical estimate (or the fixed run.timestep, checked).
   void choose_time_step(const std::string& why) {
-    const double critical = sys_->critical_time_step();
+    const double critical = critical_time_step();
     if (case_.run.timestep > 0.0) {
       if (case_.run.timestep > critical) {
         throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", case_.run.timestep) +
@@ -204,7 +249,7 @@ class Run {
 
   // The engine rejects a step above its estimate, which can fall as contacts form: keep a margin.
   void guard_time_step() {
-    const double critical = sys_->critical_time_step();
+    const double critical = critical_time_step();
     if (st_.dt > 0.9 * critical) {
       if (case_.run.timestep > 0.0) {
         throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s is above the stable limit: 0.9 x the critical estimate " +
@@ -227,7 +272,7 @@ class Run {
       }
       if (s % update_interval == 0 || s >= growth) set_growth(growth > 0 ? std::min(1.0, double(s) / growth) : 1.0);
       if (s >= growth) break;
-      sys_->step(st_.dt);
+      advance();
     }
     begin_consolidation();
     return true;
@@ -305,16 +350,25 @@ class Run {
                       fmt("%.3g", cc.unbalanced_force_ratio) + "); raise max_steps or servo_max_velocity, or check the porosity");
         }
       }
-      sys_->step(st_.dt);
+      advance();
     }
     // Walls stop where they are; the specimen keeps its stress state.
     for (int k : {st_.bottom, st_.top}) {
       sys_->plane_wall(k).servo.enabled = false;
       sys_->plane_wall(k).velocity.setZero();
     }
+    start_stage(TriaxialStage::consolidated);
+    return true;
+  }
+
+  // The consolidated specimen (checkpointed) gets its lateral boundary for the rest of the test.
+  bool start_boundary() {
     set_specimen_friction(case_.specimen.friction);
     if (ball()) {
       install_membrane();
+      start_stage(TriaxialStage::install);
+    } else if (fem()) {
+      install_fem_membrane();
       start_stage(TriaxialStage::install);
     } else {
       begin_shear();
@@ -346,19 +400,97 @@ class Run {
     sys_->set_contact(st_.mat_membrane, st_.mat_cylinder, off);
   }
 
+  // The membrane replaces the rigid cylinder: the specimen starts at rest, the wall goes.
+  void remove_cylinder_wall() {
+    dem::Particles& p = sys_->particles();
+    for (int i = 0; i < st_.specimen; ++i) {
+      p.velocity[i].setZero();
+      p.angular_velocity[i].setZero();
+    }
+    dem::CylinderWall& cyl = sys_->cylinder_wall(st_.cylinder);
+    cyl.servo.enabled = false;
+    cyl.radial_velocity = 0.0;
+    cyl.enabled = false;
+  }
+
+  // Bands: nodes on or beyond the platen planes (the rings sit on them up to mesh rounding).
+  void find_bands(const std::vector<Vec3>& nodes) {
+    st_.band.clear();
+    const double tol = 1e-9 * (top_z() - bottom_z());
+    for (int k = 0; k < static_cast<int>(nodes.size()); ++k)
+      if (nodes[k].z() <= bottom_z() + tol || nodes[k].z() >= top_z() - tol) st_.band.push_back(k);
+  }
+
+  fem::ExplicitMembraneParams fem_params(double mass_scaling) const {
+    const MembraneParameters& mp = case_.membrane;
+    fem::ExplicitMembraneParams params;
+    params.material = {mp.young_modulus, mp.poisson, mp.thickness};
+    params.density = mp.density;
+    params.mass_scaling = mass_scaling;
+    params.local_damping = mp.local_damping;  // as for the membrane balls: a like-for-like comparison
+    return params;
+  }
+
+  MembraneContactParams fem_contact_params() const {
+    const MembraneParameters& mp = case_.membrane;
+    MembraneContactParams c;
+    c.law.normal_stiffness = mp.contact_normal_stiffness;
+    c.law.shear_stiffness = mp.contact_shear_stiffness;
+    c.law.friction = mp.contact_friction;
+    c.law.normal_damping_ratio = c.law.shear_damping_ratio = mp.contact_damping_ratio;
+    c.surface_offset = 0.5 * mp.thickness;
+    c.skin = 0.25 * case_.specimen.radius_min;
+    return c;
+  }
+
+  // FEM membrane on the same hex mesh, its contact surface (t / 2 inside the mid-surface) at the
+  // wall radius, held fixed while the specimen settles against it.
+  void install_fem_membrane() {
+    const MembraneParameters& mp = case_.membrane;
+    remove_cylinder_wall();
+    const double r_req = membrane_ball_radius(case_);
+    meshes::CylinderSpec spec;
+    spec.radius = wall_radius() + 0.5 * mp.thickness;
+    spec.height = top_z() - bottom_z();
+    spec.ball_radius = r_req;
+    spec.extension = mp.extension;
+    const meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
+    meshes::SurfaceMesh mesh = hex.mesh;
+    for (auto& x : mesh.nodes) x.z() += bottom_z();
+    st_.membrane_radius = hex.radius;
+    st_.membrane_ball_radius = hex.ball_radius;
+    st_.membrane_count = static_cast<int>(mesh.nodes.size());
+    record_.membrane_ball_radius = hex.ball_radius;
+    record_.membrane_triangles = mesh.triangles;
+
+    const double dt_specimen = sys_->critical_time_step();
+    st_.specimen_critical_dt = dt_specimen;
+    const double contact_k = std::max(mp.contact_normal_stiffness, mp.contact_shear_stiffness);
+    const double scale = mp.auto_density ? fem_membrane_mass_scaling(mesh, fem_params(1.0), contact_k, dt_specimen) : 1.0;
+    st_.membrane_density_scale = scale;
+    fem_ = std::make_unique<TriaxialFemMembrane>(*sys_, mesh, fem_params(scale), fem_contact_params(), case_.specimen.radius_max);
+    fem_->hold_all();
+    find_bands(mesh.nodes);
+    double mass = 0.0;
+    for (double m : fem_->membrane().masses()) mass += m;
+    const double edge = 2.0 * hex.ball_radius;
+    if (case_.specimen.radius_min < edge) {
+      note("warning: FEM membrane elements (edge " + fmt("%.4g", edge) + " m) are larger than the smallest particle radius " +
+           fmt("%.4g", case_.specimen.radius_min) + " m (ratio " + fmt("%.3g", case_.specimen.radius_min / edge) +
+           "): the membrane cannot follow the particles between its nodes; raise membrane.ratio");
+    }
+    choose_time_step("with FEM membrane; specimen alone " + fmt("%.4g", dt_specimen) + " s, membrane elements " +
+                     fmt("%.4g", fem_->membrane().critical_time_step()) + " s");
+    note("FEM membrane: " + std::to_string(hex.balls_per_ring) + " nodes per ring x " + std::to_string(hex.rows + 2 * hex.extension_rows) +
+         " rows = " + std::to_string(st_.membrane_count) + " nodes, " + std::to_string(mesh.triangles.size()) +
+         " SVK triangles (edge " + fmt("%.5g", edge) + " m), mid-surface R = " + fmt("%.5g", hex.radius) + " m (contact surface at " +
+         fmt("%.5g", hex.radius - 0.5 * mp.thickness) + " m), mass scale " + fmt("%.4g", scale) + (mp.auto_density ? " (automatic)" : "") +
+         ", membrane mass " + fmt("%.4g", mass) + " kg, " + std::to_string(st_.band.size()) + " clamped band nodes");
+  }
+
   void install_membrane() {
     const MembraneParameters& mp = case_.membrane;
-    {
-      dem::Particles& p = sys_->particles();
-      for (int i = 0; i < st_.specimen; ++i) {
-        p.velocity[i].setZero();
-        p.angular_velocity[i].setZero();
-      }
-      dem::CylinderWall& cyl = sys_->cylinder_wall(st_.cylinder);
-      cyl.servo.enabled = false;
-      cyl.radial_velocity = 0.0;
-      cyl.enabled = false;
-    }
+    remove_cylinder_wall();
 
     // Hex membrane at R_wall + gap r, its platen rings on the platens, extending beyond them.
     const double r_req = membrane_ball_radius(case_);  // from the nominal geometry (case file)
@@ -422,13 +554,7 @@ class Run {
     state.forces_current = false;  // the membrane contacts are not in the stored forces
     sys_->put_state(state);
 
-    // Bands: nodes on or beyond the platen planes (the rings sit on them up to mesh rounding).
-    st_.band.clear();
-    const double tol = 1e-9 * spec.height;
-    for (int k = 0; k < st_.membrane_count; ++k) {
-      const double z = sys_->particles().position[st_.membrane_first + k].z();
-      if (z <= bottom_z() + tol || z >= top_z() - tol) st_.band.push_back(k);
-    }
+    find_bands(membrane_positions());
     if (mp.auto_density) scale *= raise_membrane_mass(dt_specimen);
     st_.membrane_density_scale = scale;
     choose_time_step("with membrane; specimen alone " + fmt("%.4g", dt_specimen) + " s");
@@ -505,7 +631,7 @@ class Run {
           break;
         }
       }
-      sys_->step(st_.dt);
+      advance();
     }
     if (st_.stage == TriaxialStage::install) {
       const HistoryRow row = measure();
@@ -523,30 +649,37 @@ class Run {
 
   // Clamped bands move with their platen (servo-driven during release).
   void follow_platens() {
-    dem::Particles& p = sys_->particles();
     const double mid = 0.5 * (bottom_z() + top_z());
     const Vec3 vb = sys_->plane_wall(st_.bottom).velocity, vt = sys_->plane_wall(st_.top).velocity;
-    for (int k : st_.band) {
-      const int id = st_.membrane_first + k;
-      p.prescribed_velocity[id] = p.position[id].z() < mid ? vb : vt;
+    const std::vector<Vec3> x = membrane_positions();
+    for (int k : st_.band) move_band_node(k, x[k].z() < mid ? vb : vt);
+  }
+
+  // A clamped node: fixed radially, moving with its platen.
+  void move_band_node(int k, const Vec3& velocity) {
+    if (fem_) {
+      fem_->move_with(k, velocity);
+      return;
     }
+    dem::Particles& p = sys_->particles();
+    const int id = st_.membrane_first + k;
+    p.fixity[id] = dem::fix_translation;
+    p.prescribed_velocity[id] = velocity;
   }
 
   // A free membrane ball that a moving platen has passed lies against the cap's side in the real cell
   // (the model has no cap side and no membrane-platen contact): it joins that platen's clamped band.
   // Without this, pressure pushed such balls into the cap region and a paper-size T1 blew up at 6 %.
   void capture_by_platens() {
-    dem::Particles& p = sys_->particles();
     const double zb = bottom_z(), zt = top_z();
     std::vector<char> clamped(st_.membrane_count, 0);
     for (int k : st_.band) clamped[k] = 1;
+    const std::vector<Vec3> x = membrane_positions();
     for (int k = 0; k < st_.membrane_count; ++k) {
       if (clamped[k]) continue;
-      const int id = st_.membrane_first + k;
-      const double z = p.position[id].z();
+      const double z = x[k].z();
       if (z > zb && z < zt) continue;
-      p.fixity[id] = dem::fix_translation;
-      p.prescribed_velocity[id] = sys_->plane_wall(z <= zb ? st_.bottom : st_.top).velocity;
+      move_band_node(k, sys_->plane_wall(z <= zb ? st_.bottom : st_.top).velocity);
       st_.band.push_back(k);
     }
   }
@@ -561,19 +694,20 @@ class Run {
   bool pressure_active() const { return membrane_on() && st_.stage != TriaxialStage::install; }
 
   void release_membrane() {
-    dem::Particles& p = sys_->particles();
-    for (int k = 0; k < st_.membrane_count; ++k) p.fixity[st_.membrane_first + k] = 0;
-    for (int k : st_.band) {
-      const int id = st_.membrane_first + k;
-      p.fixity[id] = dem::fix_translation;  // clamped: moves with its platen (§3.2)
-      p.prescribed_velocity[id].setZero();
+    if (fem_) {
+      fem_->release_all();
+    } else {
+      dem::Particles& p = sys_->particles();
+      for (int k = 0; k < st_.membrane_count; ++k) p.fixity[st_.membrane_first + k] = 0;
     }
+    for (int k : st_.band) move_band_node(k, Vec3::Zero());  // clamped: moves with its platen (§3.2)
     for (int k : {st_.bottom, st_.top}) sys_->plane_wall(k).servo = servo();
     update_platen_area();
     update_pressure(0);
   }
 
   std::vector<Vec3> membrane_positions() const {
+    if (fem_) return fem_->positions();
     const auto& x = sys_->particles().position;
     return {x.begin() + st_.membrane_first, x.begin() + st_.membrane_first + st_.membrane_count};
   }
@@ -581,7 +715,11 @@ class Run {
   // Eq. 27 follower load, recomputed from the current positions every pressure_interval steps.
   void update_pressure(std::int64_t stage_step) {
     if (stage_step % case_.membrane.pressure_interval != 0) return;
-    const auto f = dem::membrane_pressure_forces(record_.membrane_triangles, membrane_positions(), case_.test.confining_stress);
+    auto f = dem::membrane_pressure_forces(record_.membrane_triangles, membrane_positions(), case_.test.confining_stress);
+    if (fem_) {
+      fem_->set_pressure_forces(std::move(f));
+      return;
+    }
     auto& ext = sys_->particles().external_force;
     for (int k = 0; k < st_.membrane_count; ++k) ext[st_.membrane_first + k] = f[k];
   }
@@ -592,12 +730,9 @@ class Run {
     sys_->plane_wall(st_.bottom).velocity = Vec3(0, 0, v);
     sys_->plane_wall(st_.top).velocity = Vec3(0, 0, -v);
     if (membrane_on()) {
-      dem::Particles& p = sys_->particles();
       const double mid = 0.5 * (bottom_z() + top_z());
-      for (int k : st_.band) {
-        const int id = st_.membrane_first + k;
-        p.prescribed_velocity[id] = Vec3(0, 0, p.position[id].z() < mid ? v : -v);
-      }
+      const std::vector<Vec3> x = membrane_positions();
+      for (int k : st_.band) move_band_node(k, Vec3(0, 0, x[k].z() < mid ? v : -v));
       // No second mass raise here: a paper-size T1 whose membrane mass was raised x2.8 at this point blew
       // up twice while shearing (4-6 % strain); the default case without it did not.
     } else {
@@ -643,7 +778,7 @@ class Run {
         guard_time_step();
       }
       if (last) break;
-      sys_->step(st_.dt);
+      advance();
     }
     start_stage(TriaxialStage::done);
     return true;
@@ -671,8 +806,8 @@ class Run {
     Volumes v;
     const double h = top_z() - bottom_z();
     if (membrane_on()) {
-      // The specimen side of the membrane balls: offset by their radius (Eqs. 28-29).
-      const auto sv = dem::specimen_volume(record_.membrane_triangles, membrane_positions(), bottom_z(), top_z(), st_.membrane_ball_radius);
+      // The specimen side of the membrane: offset by the ball radius or t / 2 (Eqs. 28-29).
+      const auto sv = dem::specimen_volume(record_.membrane_triangles, membrane_positions(), bottom_z(), top_z(), surface_offset());
       v = {sv.divergence, sv.radial_polyhedron, sv.bottom_area, sv.top_area};
     } else {
       const double a = M_PI * wall_radius() * wall_radius();
@@ -696,12 +831,13 @@ class Run {
         out.normals.push_back(c.normal);
         out.normal_forces.push_back(c.normal_force);
         out.pairs.push_back({c.i, c.j});
-      } else if (c.i < st_.specimen && membrane_on() && c.j >= st_.membrane_first) {
+      } else if (c.i < st_.specimen && ball_on() && c.j >= st_.membrane_first) {
         const Vec3 on_membrane = -(c.normal_force * c.normal + c.shear_force);
         Vec3 er(x[c.j].x(), x[c.j].y(), 0.0);
         if (er.norm() > 0.0) out.membrane_radial_force += on_membrane.dot(er.normalized());
       }
     }
+    if (fem_) out.membrane_radial_force = fem_->outward_contact_force();
     return out;
   }
 
@@ -762,7 +898,7 @@ class Run {
     unbalanced /= std::max(1, st_.specimen);
     r.unbalanced_ratio = cs.normal_forces.empty() || contact == 0.0 ? (unbalanced > 0 ? 1.0 : 0.0)
                                                                    : unbalanced / (contact / cs.normal_forces.size());
-    r.kinetic_energy = sys_->kinetic_energy();
+    r.kinetic_energy = sys_->kinetic_energy() + (fem_ ? fem_->kinetic_energy() : 0.0);
     if (st_.stage == TriaxialStage::shear || st_.stage == TriaxialStage::done) {
       r.axial_strain = dem::axial_strain(st_.H0, h);
       r.volumetric_strain = dem::volumetric_strain(st_.V0, vol.divergence);
@@ -810,10 +946,22 @@ class Run {
   }
 
   // A specimen particle outside the membrane (or platens) means the boundary failed: stop.
-  void check_escape() const {
+  void check_escape() {
     const auto& x = sys_->particles().position;
     const double r_max = case_.specimen.radius_max;
-    const double limit = membrane_on() ? st_.membrane_radius + 2.0 * st_.membrane_ball_radius + r_max : wall_radius() + r_max;
+    double limit = membrane_on() ? st_.membrane_radius + 2.0 * st_.membrane_ball_radius + r_max : wall_radius() + r_max;
+    if (fem_) {
+      fem_->check_elements(sys_->step_count());
+      const int folded = fem_->membrane().folded_elements();
+      if (folded > 2 * reported_folds_) {  // wrinkles where the membrane meets the platens: worth knowing, not an error
+        note("FEM membrane: " + std::to_string(folded) + " of " + std::to_string(record_.membrane_triangles.size()) +
+             " elements folded over (normal turned > 90 degrees) at step " + std::to_string(sys_->step_count()));
+        reported_folds_ = folded;
+      }
+      double widest = 0.0;  // a sphere inside the FEM surface has its centre within the bulge
+      for (const Vec3& n : fem_->positions()) widest = std::max(widest, std::hypot(n.x(), n.y()));
+      limit = widest + r_max;
+    }
     for (int i = 0; i < st_.specimen; ++i) {
       const double rho = std::hypot(x[i].x(), x[i].y());
       if (rho > limit || x[i].z() < bottom_z() - r_max || x[i].z() > top_z() + r_max || !x[i].allFinite()) {
@@ -872,7 +1020,9 @@ class Run {
   }
 
   void checkpoint() {
-    write_triaxial_checkpoint(options_.out_dir / checkpoint_file_name, {sys_->get_state(), st_, record_});
+    TriaxialCheckpoint cp{sys_->get_state(), st_, record_, std::nullopt};
+    if (fem_) cp.fem = fem_->checkpoint();
+    write_triaxial_checkpoint(options_.out_dir / checkpoint_file_name, cp);
     last_checkpoint_ = Clock::now();
   }
 
@@ -911,11 +1061,13 @@ class Run {
   TriaxialCase case_;
   TriaxialOptions options_;
   std::unique_ptr<dem::DemSystem> sys_;
+  std::unique_ptr<TriaxialFemMembrane> fem_;  // boundary = "fem" after installation (uses *sys_)
   TriaxialDriverState st_;
   TriaxialRecord record_;
   std::unique_ptr<HistoryCsv> csv_;
   Clock::time_point start_time_, last_checkpoint_, last_progress_, stage_clock_ = Clock::now();
   int stage_builds_ = 0;
+  int reported_folds_ = 0;  // FEM: folded elements last reported in the notes
   std::int64_t progress_step_ = 0, origin_step_ = -1, polls_ = 0;
   double progress_strain_ = 0.0;
 };
@@ -924,6 +1076,25 @@ class Run {
 
 TriaxialSummary run_triaxial(const TriaxialCase& c, const TriaxialOptions& options) {
   Run run(c, options);
+  return run.execute();
+}
+
+TriaxialSummary continue_consolidated(const std::filesystem::path& consolidated_dir, const TriaxialCase& c,
+                                      const TriaxialOptions& options) {
+  const std::filesystem::path file = consolidated_dir / checkpoint_file_name;
+  if (!std::filesystem::exists(file)) throw Error("no " + file.string() + ": consolidate first (TriaxialOptions::stop_when_consolidated)");
+  TriaxialCheckpoint cp = read_triaxial_checkpoint(file);
+  const TriaxialCase consolidated = parse_triaxial_case(cp.record.case_toml, file.string() + ":/record/case");
+  // Everything up to the end of consolidation must be the same case, or the specimen is not the one asked for.
+  TriaxialCase a = consolidated, b = c;
+  for (TriaxialCase* x : {&a, &b}) {
+    x->run.name.clear();
+    x->run.threads = 0;
+    x->test.boundary.clear();
+  }
+  if (to_toml(a) != to_toml(b))
+    throw Error("the case differs from the one consolidated in " + consolidated_dir.string() + " in more than run.name, run.threads and test.boundary");
+  Run run(std::move(cp), c, options);
   return run.execute();
 }
 

@@ -23,7 +23,6 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Range closed_open(double lo, double hi) { return {lo, hi, false, true}; }
-Range open(double lo, double hi) { return {lo, hi, true, true}; }
 
 // Shortest text that reads back to the same double (a resumed run must see the identical case),
 // in plain decimals for the magnitudes of a case file and in exponent form otherwise.
@@ -58,8 +57,8 @@ std::vector<Parameter> make_table() {
   add("run.threads", "-", closed(0, 1024), "OpenMP threads; 0 = all available (results do not depend on it)",
       [](TriaxialCase& c) { return &c.run.threads; });
   // [test]
-  add("test.boundary", "", {}, "lateral boundary: bonded-ball membrane or servo-controlled rigid cylinder",
-      [](TriaxialCase& c) { return &c.test.boundary; }, {"ball", "rigid"});
+  add("test.boundary", "", {}, "lateral boundary: bonded-ball membrane, FEM membrane on the same mesh, or servo-controlled rigid cylinder",
+      [](TriaxialCase& c) { return &c.test.boundary; }, {"ball", "fem", "rigid"});
   add("test.confining_stress", "Pa", open_closed(0, 1e8), "sigma_3: consolidation stress and cell pressure (Table 1)",
       [](TriaxialCase& c) { return &c.test.confining_stress; });
   add("test.platen_speed", "m/s", open_closed(0, 10), "speed of each platen towards the other while shearing (§6.1)",
@@ -116,23 +115,23 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.consolidation.growth_steps; });
   // [membrane]
   add("membrane.young_modulus", "Pa", open_closed(0, 1e12), "E of the latex membrane (§6.1)", [](TriaxialCase& c) { return &c.membrane.young_modulus; });
-  add("membrane.poisson", "-", open(-1, 0.5), "nu of the membrane; the ball lattice needs nu <= 1/3 (Eq. 25, Ks < 0 above)",
+  add("membrane.poisson", "-", open_closed(-1, 0.5), "nu of the membrane; the ball lattice needs nu <= 1/3 (Eq. 25, Ks < 0 above), the FEM membrane takes up to 0.5",
       [](TriaxialCase& c) { return &c.membrane.poisson; });
   add("membrane.thickness", "m", open_closed(0, 0.1), "membrane thickness t (§6.1, Table 3)", [](TriaxialCase& c) { return &c.membrane.thickness; });
-  add("membrane.ratio", "-", closed(2, 1000), "R / r of the membrane balls (§4.6: >= 35 for < 5 % error), used when ball_radius = 0",
+  add("membrane.ratio", "-", closed(2, 1000), "R / r of the membrane balls (§4.6: >= 35 for < 5 % error), used when ball_radius = 0; the FEM membrane uses the same mesh (node spacing 2r)",
       [](TriaxialCase& c) { return &c.membrane.ratio; });
   add("membrane.ball_radius", "m", closed(0, 1), "membrane ball radius r; 0 = R / ratio", [](TriaxialCase& c) { return &c.membrane.ball_radius; });
   add("membrane.gap", "-", open_closed(0, 2), "ball centres at R = R_wall + gap r (§5.1: 0.9-0.95)", [](TriaxialCase& c) { return &c.membrane.gap; });
   add("membrane.extension", "m", closed(0, 10), "membrane length beyond each platen (clamped bands); rounded to whole rows",
       [](TriaxialCase& c) { return &c.membrane.extension; });
-  add("membrane.density", "kg/m^3", open_closed(0, 1e6), "membrane ball density (Table 2)", [](TriaxialCase& c) { return &c.membrane.density; });
-  add("membrane.auto_density", "", {}, "raise the membrane's inertial mass so it does not limit the time step (§3.3.2)",
+  add("membrane.density", "kg/m^3", open_closed(0, 1e6), "membrane ball density (Table 2); for fem the membrane material density (nodal masses rho t A / 3)", [](TriaxialCase& c) { return &c.membrane.density; });
+  add("membrane.auto_density", "", {}, "raise the membrane's inertial mass (balls or FEM nodes) so it does not limit the time step (§3.3.2)",
       [](TriaxialCase& c) { return &c.membrane.auto_density; });
   add("membrane.damping_ratio", "-", closed_open(0, 1), "critical damping ratio of the membrane bonds (Table 2: 0)",
       [](TriaxialCase& c) { return &c.membrane.damping_ratio; });
-  add("membrane.local_damping", "-", closed_open(0, 1), "Cundall local damping of the membrane balls (Table 2 has no viscous damping; with none the membrane rings after release)",
+  add("membrane.local_damping", "-", closed_open(0, 1), "Cundall local damping of the membrane balls or FEM nodes (Table 2 has no viscous damping; with none the membrane rings after release)",
       [](TriaxialCase& c) { return &c.membrane.local_damping; });
-  add("membrane.contact_normal_stiffness", "N/m", open_closed(0, 1e12), "membrane ball-particle contact normal stiffness",
+  add("membrane.contact_normal_stiffness", "N/m", open_closed(0, 1e12), "membrane-particle contact normal stiffness (ball-ball, or sphere-triangle for fem)",
       [](TriaxialCase& c) { return &c.membrane.contact_normal_stiffness; });
   add("membrane.contact_shear_stiffness", "N/m", closed(0, 1e12), "membrane ball-particle contact shear stiffness",
       [](TriaxialCase& c) { return &c.membrane.contact_shear_stiffness; });
@@ -354,8 +353,12 @@ void validate(const TriaxialCase& c) {
            "membrane ball radius " + number(r) + " m is not smaller than specimen.radius_min = " + number(s.radius_min) +
                " m: specimen particles would not fit the membrane's curvature (§3.1 suggests about 1/3)");
     }
+  }
+  if (c.test.boundary != "rigid") {
+    const double r = membrane_ball_radius(c);
     if (std::round(M_PI * membrane_radius(c) / r) < 6.0) {
-      fail(c, "membrane.ratio", "membrane ball radius " + number(r) + " m leaves fewer than 6 balls per ring");
+      fail(c, "membrane.ratio", "membrane ball radius " + number(r) + " m leaves fewer than 6 " +
+                                    (c.test.boundary == "ball" ? "balls" : "nodes") + " per ring");
     }
   }
   if (c.output.strain_interval >= c.test.final_axial_strain) {

@@ -80,6 +80,61 @@ TriaxialDriverState read_driver(const H5File& f, const std::string& g) {
   return d;
 }
 
+void write_vectors(H5File& f, const std::string& path, const std::vector<Eigen::Vector3d>& v) {
+  Rows r(3);
+  for (const auto& x : v) r << x;
+  r.write(f, path);
+}
+
+std::vector<Eigen::Vector3d> read_vectors(const H5File& f, const std::string& path) {
+  Reader r(f, path, 3);
+  std::vector<Eigen::Vector3d> v(r.rows());
+  for (auto& x : v) x = r.vec();
+  return v;
+}
+
+void write_fem(H5File& f, const std::string& g, const FemMembraneCheckpoint& c) {
+  write_vectors(f, g + "/reference", c.reference);
+  write_vectors(f, g + "/position", c.membrane.position);
+  write_vectors(f, g + "/velocity", c.membrane.velocity);
+  write_vectors(f, g + "/force", c.membrane.force);
+  write_vectors(f, g + "/prescribed_velocity", c.membrane.prescribed_velocity);
+  std::vector<std::int64_t> axes;
+  for (const auto& a : c.membrane.prescribed)
+    for (bool b : a) axes.push_back(b ? 1 : 0);
+  f.write(g + "/prescribed", axes, {c.membrane.prescribed.size(), 3});
+  write_vectors(f, g + "/bins_built_at", c.contacts.bins_built_at);
+  f.write(g + "/history_particle", std::vector<std::int64_t>(c.contacts.history_particle.begin(), c.contacts.history_particle.end()));
+  write_vectors(f, g + "/history_point", c.contacts.history_point);
+  write_vectors(f, g + "/history_shear", c.contacts.history_shear);
+  write_vectors(f, g + "/contact_reactions", c.coupled.contact_reactions);
+  write_vectors(f, g + "/pressure_forces", c.pressure_forces);
+  f.write_attribute(g, "started", std::int64_t(c.coupled.started ? 1 : 0));
+  f.write_attribute(g, "strain_energy", c.coupled.strain_energy);
+}
+
+FemMembraneCheckpoint read_fem(const H5File& f, const std::string& g) {
+  FemMembraneCheckpoint c;
+  c.reference = read_vectors(f, g + "/reference");
+  c.membrane.position = read_vectors(f, g + "/position");
+  c.membrane.velocity = read_vectors(f, g + "/velocity");
+  c.membrane.force = read_vectors(f, g + "/force");
+  c.membrane.prescribed_velocity = read_vectors(f, g + "/prescribed_velocity");
+  const std::vector<std::int64_t> axes = f.read_int64(g + "/prescribed");
+  if (axes.size() != 3 * c.membrane.position.size()) throw Error(f.path() + ": " + g + "/prescribed has a bad shape");
+  c.membrane.prescribed.resize(c.membrane.position.size());
+  for (std::size_t k = 0; k < axes.size(); ++k) c.membrane.prescribed[k / 3][k % 3] = axes[k] != 0;
+  c.contacts.bins_built_at = read_vectors(f, g + "/bins_built_at");
+  for (std::int64_t i : f.read_int64(g + "/history_particle")) c.contacts.history_particle.push_back(static_cast<int>(i));
+  c.contacts.history_point = read_vectors(f, g + "/history_point");
+  c.contacts.history_shear = read_vectors(f, g + "/history_shear");
+  c.coupled.contact_reactions = read_vectors(f, g + "/contact_reactions");
+  c.pressure_forces = read_vectors(f, g + "/pressure_forces");
+  c.coupled.started = f.read_attribute_int64(g, "started") != 0;
+  c.coupled.strain_energy = f.read_attribute_double(g, "strain_energy");
+  return c;
+}
+
 }  // namespace
 
 void write_triaxial_checkpoint(const std::filesystem::path& path, const TriaxialCheckpoint& cp) {
@@ -90,6 +145,7 @@ void write_triaxial_checkpoint(const std::filesystem::path& path, const Triaxial
     write_dem_state(f, "dem", cp.dem);
     write_driver(f, "/driver", cp.driver);
     write_record(f, "/record", cp.record);
+    if (cp.fem) write_fem(f, "/fem", *cp.fem);
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
@@ -105,6 +161,7 @@ TriaxialCheckpoint read_triaxial_checkpoint(const std::filesystem::path& path) {
   cp.dem = read_dem_state(f, "dem");
   cp.driver = read_driver(f, "/driver");
   cp.record = read_record(f, "/record");
+  if (f.exists("/fem")) cp.fem = read_fem(f, "/fem");
   return cp;
 }
 

@@ -4,8 +4,10 @@
 // written under a temporary name and renamed, so a checkpoint is whole or absent.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
+#include "coupling/triaxial_fem_membrane.hpp"
 #include "coupling/triaxial_output.hpp"
 #include "dem/checkpoint.hpp"
 
@@ -37,6 +39,7 @@ struct TriaxialCheckpoint {
   dem::DemState dem;
   TriaxialDriverState driver;
   TriaxialRecord record;
+  std::optional<FemMembraneCheckpoint> fem;  // boundary = "fem" once installed
 };
 
 void write_triaxial_checkpoint(const std::filesystem::path& path, const TriaxialCheckpoint& checkpoint);

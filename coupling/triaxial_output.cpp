@@ -79,6 +79,7 @@ const char* stage_name(TriaxialStage s) {
     case TriaxialStage::release: return "release";
     case TriaxialStage::shear: return "shear";
     case TriaxialStage::done: return "done";
+    case TriaxialStage::consolidated: return "consolidated";
   }
   return "unknown";
 }
@@ -160,7 +161,7 @@ void write_record(H5File& f, const std::string& group, const TriaxialRecord& rec
   const std::uint64_t cols = history_columns().size();
   f.write(g + "/history/table", table, {rec.history.size(), cols});
   f.write_attribute(g + "/history/table", "columns", join(history_columns(), ","));
-  f.write_attribute(g + "/history/table", "stages", std::string("0 generate, 1 consolidate, 2 install, 3 release, 4 shear, 5 done"));
+  f.write_attribute(g + "/history/table", "stages", std::string("0 generate, 1 consolidate, 2 install, 3 release, 4 shear, 5 done, 6 consolidated"));
   f.write(g + "/membrane/triangles", flatten_ints(rec.membrane_triangles), {rec.membrane_triangles.size(), 3});
   f.write_attribute(g + "/snapshots", "count", static_cast<std::int64_t>(rec.snapshots.size()));
   for (std::size_t k = 0; k < rec.snapshots.size(); ++k) {

@@ -13,7 +13,9 @@
 namespace flexmem::coupling {
 
 // Stages of the procedure (DESIGN.md §3.5); the history's `stage` column names them.
-enum class TriaxialStage : int { generate = 0, consolidate = 1, install = 2, release = 3, shear = 4, done = 5 };
+// consolidated: the specimen at sigma_3 with its rigid walls, before a boundary is chosen (numbered last
+// so older files keep their numbers).
+enum class TriaxialStage : int { generate = 0, consolidate = 1, install = 2, release = 3, shear = 4, done = 5, consolidated = 6 };
 const char* stage_name(TriaxialStage s);
 
 // One history row. Strains are NaN before shearing (their reference is the start of shear).

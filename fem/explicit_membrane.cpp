@@ -23,6 +23,7 @@ void validate(const ExplicitMembraneParams& p) {
   require(std::isfinite(p.mass_scaling) && p.mass_scaling >= 1.0, "membrane mass_scaling", p.mass_scaling, ">= 1");
   require(std::isfinite(p.damping_rate) && p.damping_rate >= 0.0, "membrane damping_rate", p.damping_rate,
           "a finite number >= 0 1/s");
+  require(p.local_damping >= 0.0 && p.local_damping < 1.0, "membrane local_damping", p.local_damping, "in [0, 1)");
 }
 
 ExplicitMembrane::ExplicitMembrane(const meshes::SurfaceMesh& mesh, const ExplicitMembraneParams& params)
@@ -57,6 +58,23 @@ void ExplicitMembrane::prescribe_velocity(int node, const Eigen::Vector3d& veloc
 
 void ExplicitMembrane::release(int node) { is_prescribed_.at(node) = {false, false, false}; }
 
+ExplicitMembraneState ExplicitMembrane::state() const { return {x_, v_, f_, prescribed_, is_prescribed_}; }
+
+void ExplicitMembrane::set_state(const ExplicitMembraneState& s) {
+  const std::size_t n = x_.size();
+  if (s.position.size() != n || s.velocity.size() != n || s.force.size() != n || s.prescribed_velocity.size() != n ||
+      s.prescribed.size() != n) {
+    std::ostringstream msg;
+    msg << "FEM membrane state has " << s.position.size() << " nodes, the mesh " << n;
+    throw Error(msg.str());
+  }
+  x_ = s.position;
+  v_ = s.velocity;
+  f_ = s.force;
+  prescribed_ = s.prescribed_velocity;
+  is_prescribed_ = s.prescribed;
+}
+
 void ExplicitMembrane::begin_step(double dt) {
   for (std::size_t i = 0; i < x_.size(); ++i) {
     if (m_[i] > 0.0) v_[i] += 0.5 * dt * (f_[i] - params_.damping_rate * m_[i] * v_[i]) / m_[i];
@@ -76,7 +94,13 @@ double ExplicitMembrane::compute_forces() {
     for (int k = 0; k < 3; ++k) f_[t[k]] += r.force[k];
     energy += r.energy;
   }
-  for (std::size_t i = 0; i < f_.size(); ++i) f_[i] += external_[i];
+  const double alpha = params_.local_damping;
+  for (std::size_t i = 0; i < f_.size(); ++i) {
+    f_[i] += external_[i];
+    if (alpha > 0.0)
+      for (int a = 0; a < 3; ++a)
+        if (v_[i][a] != 0.0) f_[i][a] -= std::copysign(alpha * std::abs(f_[i][a]), v_[i][a]);  // oppose the motion
+  }
   return energy;
 }
 
@@ -111,13 +135,22 @@ void ExplicitMembrane::check_elements(std::int64_t step) const {
     const auto& t = triangles_[e];
     const Eigen::Vector3d area2 = (x_[t[1]] - x_[t[0]]).cross(x_[t[2]] - x_[t[0]]);
     const double ratio = 0.5 * area2.norm() / elements_[e].reference_area;
-    if (!std::isfinite(ratio) || ratio <= 1e-6 || area2.dot(reference_normal_[e]) <= 0.0) {
+    if (!std::isfinite(ratio) || ratio <= 1e-6) {
       std::ostringstream msg;
-      msg << "FEM membrane element " << e << " is inverted or collapsed at step " << step
-          << " (area ratio " << ratio << ")";
+      msg << "FEM membrane element " << e << " (nodes " << t[0] << ", " << t[1] << ", " << t[2]
+          << ") has collapsed or inverted at step " << step << " (current / reference area " << ratio << ")";
       throw Error(msg.str());
     }
   }
+}
+
+int ExplicitMembrane::folded_elements() const {
+  int folded = 0;
+  for (std::size_t e = 0; e < triangles_.size(); ++e) {
+    const auto& t = triangles_[e];
+    if ((x_[t[1]] - x_[t[0]]).cross(x_[t[2]] - x_[t[0]]).dot(reference_normal_[e]) < 0.0) ++folded;
+  }
+  return folded;
 }
 
 }  // namespace flexmem::fem

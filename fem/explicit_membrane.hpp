@@ -22,6 +22,15 @@ struct ExplicitMembraneParams {
   double density = 1000.0;      // kg/m^3, rho of the membrane material
   double mass_scaling = 1.0;    // >= 1, multiplies every nodal mass (raises the stable step)
   double damping_rate = 0.0;    // 1/s, alpha >= 0: damping force -alpha m v on every node
+  // Cundall local damping in [0, 1): each force component is reduced by local_damping |F|
+  // against the node's velocity, as for DEM balls (the bonded-ball membrane uses it too).
+  double local_damping = 0.0;
+};
+
+// Everything that evolves, for checkpoints: put it back and the run continues bitwise.
+struct ExplicitMembraneState {
+  std::vector<Eigen::Vector3d> position, velocity, force, prescribed_velocity;
+  std::vector<std::array<bool, 3>> prescribed;
 };
 
 // Throws flexmem::Error naming the parameter, value and range.
@@ -36,9 +45,15 @@ class ExplicitMembrane {
   // (their own dynamics are ignored); the others stay free.
   void prescribe_velocity(int node, const Eigen::Vector3d& velocity, const std::array<bool, 3>& axes = {true, true, true});
   void release(int node);
+  bool is_prescribed(int node, int axis) const { return is_prescribed_.at(node)[axis]; }
+
+  ExplicitMembraneState state() const;
+  // Throws flexmem::Error if the sizes do not match this mesh.
+  void set_state(const ExplicitMembraneState& state);
 
   void begin_step(double dt);
-  // Internal forces into force(), then adds external_force(); returns the strain energy, J.
+  // Internal forces into force(), then adds external_force() and applies the local damping;
+  // returns the strain energy, J.
   double compute_forces();
   void end_step(double dt);
 
@@ -55,9 +70,13 @@ class ExplicitMembrane {
   const std::vector<double>& masses() const { return m_; }
   const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
   double kinetic_energy() const;
-  // Throws flexmem::Error naming the element and its area ratio when a triangle is
-  // inverted or collapsed (current area <= 1e-6 of the reference, or normal flipped).
+  // Throws flexmem::Error naming the element and its area ratio when a triangle has
+  // collapsed (current area <= 1e-6 of the reference) or its nodes are not finite. A 3-D
+  // membrane triangle passing through zero area is how it inverts; one turned over whole
+  // is a rigid rotation (a fold or wrinkle), which folded_elements() counts instead.
   void check_elements(std::int64_t step) const;
+  // Elements whose normal has turned more than 90 degrees from the reference normal.
+  int folded_elements() const;
 
  private:
   ExplicitMembraneParams params_;

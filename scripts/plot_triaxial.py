@@ -12,7 +12,8 @@ Single run (writes PNGs into the run directory unless --out is given):
 Overlay of several runs (paper-style comparisons, one curve per run, labelled by run name):
     /usr/bin/python3 scripts/plot_triaxial.py --overlay RUN_A RUN_B ... --out DIR
       overlay_q.png (Figs. 6b / 14), overlay_volumetric_strain.png (Fig. 7),
-      overlay_anisotropy.png (Fig. 13), overlay_force_pdf.png (Fig. 10, last snapshot)
+      overlay_anisotropy.png (Fig. 13), overlay_force_pdf.png (Fig. 10, last snapshot),
+      overlay_membrane_profile.png (barrelling, Fig. 8, last snapshot of each membrane run)
 
 Inputs: RUN_DIR/history.csv (columns named with units, written as the run goes) and, for
 the PDFs and profiles, RUN_DIR/triaxial.h5 (/snapshots/NNNN/{pdf,profile}). Needs Debian's
@@ -194,6 +195,23 @@ def plot_overlay(run_dirs, out_dir):
         a.legend()
         a.grid(alpha=0.3, which="both")
         written.append(save(fig, out_dir, "overlay_force_pdf.png"))
+    else:
+        plt.close(fig)
+    fig, a = plt.subplots(figsize=(4.5, 6))
+    any_profile = False
+    for name, _, d in runs:
+        with_profile = [x for x in snapshots(d) if "profile/radius" in x]
+        if not with_profile:  # the rigid wall has no membrane
+            continue
+        x = with_profile[-1]
+        a.plot(1e3 * x["profile/radius"], 1e3 * x["profile/z"], "o-", ms=3, label=f"{name} (eps_a = {100 * x['strain']:.1f} %)")
+        any_profile = True
+    if any_profile:
+        a.set_xlabel("membrane radius (mm)")
+        a.set_ylabel("height (mm)")
+        a.legend()
+        a.grid(alpha=0.3)
+        written.append(save(fig, out_dir, "overlay_membrane_profile.png"))
     else:
         plt.close(fig)
     return written

@@ -73,8 +73,8 @@ TEST_CASE("triaxial case: out-of-range and wrongly typed values", "[triaxial_cas
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("specimen.friction = -0.1") && Catch::Contains("[0, 10]"));
   e = error_of("[specimen]\nparticle_count = 1.5\n");
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("must be an integer"));
-  e = error_of("[test]\nboundary = \"fem\"\n");
-  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("\"ball\", \"rigid\""));
+  e = error_of("[test]\nboundary = \"shell\"\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("\"ball\", \"fem\", \"rigid\""));
   e = error_of("[output]\nsnapshot_strains = [0.0, 0.1, 0.9]\n");
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("0.9"));
   e = error_of("[membrane]\nauto_density = 1\n");
@@ -89,6 +89,8 @@ TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]")
   std::string e = error_of("[membrane]\npoisson = 0.45\n");
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("1/3"));
   CHECK(error_of("[test]\nboundary = \"rigid\"\n[membrane]\npoisson = 0.45\n").empty());
+  CHECK(error_of("[test]\nboundary = \"fem\"\n[membrane]\npoisson = 0.5\n").empty());  // the FEM membrane takes nearly incompressible latex
+  CHECK_THAT(error_of("[membrane]\npoisson = 0.6\n"), Catch::Contains("membrane.poisson") && Catch::Contains("(-1, 0.5]"));
   // Membrane balls as large as the particles.
   e = error_of("[membrane]\nball_radius = 3.5e-3\n");
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("membrane ball radius") && Catch::Contains("radius_min"));

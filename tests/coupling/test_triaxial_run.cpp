@@ -125,6 +125,73 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   CHECK(rb.snapshots.back().membrane_position == rec.snapshots.back().membrane_position);
 }
 
+TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
+  const TriaxialCase c = tiny_case("fem");
+  const auto whole = fresh_dir("fem-whole");
+  const TriaxialSummary a = run_triaxial(c, quiet(whole));
+  REQUIRE(a.finished);
+  const TriaxialRecord rec = read_record(H5File::open_read((whole / "triaxial.h5").string()), "");
+  const HistoryRow* start = nullptr;
+  for (const HistoryRow& r : rec.history)
+    if (r.stage == TriaxialStage::shear && !start) start = &r;
+  REQUIRE(start != nullptr);
+  // Equilibrium at the start of shearing, as for the ball membrane: platens at sigma_3 and the
+  // contact reactions on the membrane balance the applied pressure.
+  CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
+  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
+  // The contact surface starts at the wall radius: pi R_wall^2 H bounds the Eq. 28 volume from
+  // above once the pressure has pushed the membrane onto the specimen.
+  const double R = 0.5 * c.specimen.diameter;
+  CHECK(start->volume_divergence < M_PI * R * R * start->height);
+  CHECK(start->volume_divergence > 0.9 * M_PI * R * R * start->height);
+  REQUIRE(rec.snapshots.size() == 2);
+  CHECK(rec.snapshots.back().membrane_position.size() == static_cast<std::size_t>(a.membrane_balls));
+  bool warned = false;  // 3 mm elements on 2 mm particles
+  for (const auto& n : rec.notes) warned = warned || n.find("larger than the smallest particle radius") != std::string::npos;
+  CHECK(warned);
+
+  // Interrupted in the release stage and in shearing, resumed to the end: bitwise the same.
+  const auto parts = fresh_dir("fem-parts");
+  CHECK_FALSE(run_triaxial(c, quiet(parts, a.steps - 2500)).finished);
+  CHECK_FALSE(resume_triaxial(parts, quiet(parts, 1500)).finished);
+  const TriaxialSummary b = resume_triaxial(parts, quiet(parts));
+  REQUIRE(b.finished);
+  CHECK(b.steps == a.steps);
+  CHECK(slurp(parts / "history.csv") == slurp(whole / "history.csv"));
+  const TriaxialRecord rb = read_record(H5File::open_read((parts / "triaxial.h5").string()), "");
+  REQUIRE(rb.snapshots.size() == rec.snapshots.size());
+  CHECK(rb.snapshots.back().membrane_position == rec.snapshots.back().membrane_position);
+}
+
+TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equals a whole run", "[triaxial_run]") {
+  const TriaxialCase c = tiny_case("rigid");
+  const auto whole = fresh_dir("branch-whole");
+  REQUIRE(run_triaxial(c, quiet(whole)).finished);
+
+  TriaxialCase other = c;
+  other.test.boundary = "ball";  // the consolidation does not depend on the boundary
+  const auto consolidated = fresh_dir("branch-consolidated");
+  TriaxialOptions o = quiet(consolidated);
+  o.stop_when_consolidated = true;
+  const TriaxialSummary s = run_triaxial(other, o);
+  CHECK_FALSE(s.finished);
+  CHECK(s.stage == "consolidated");
+
+  const auto branch = fresh_dir("branch-rigid");
+  REQUIRE(continue_consolidated(consolidated, c, quiet(branch)).finished);
+  const TriaxialRecord ra = read_record(H5File::open_read((whole / "triaxial.h5").string()), "");
+  const TriaxialRecord rb = read_record(H5File::open_read((branch / "triaxial.h5").string()), "");
+  REQUIRE(ra.history.size() == rb.history.size());
+  CHECK(ra.history.back().q == rb.history.back().q);
+  CHECK(ra.history.back().volume_divergence == rb.history.back().volume_divergence);
+  CHECK(ra.snapshots.back().particle_position == rb.snapshots.back().particle_position);
+
+  TriaxialCase changed = c;
+  changed.specimen.friction = 0.5;  // not the specimen that was consolidated
+  CHECK_THROWS_WITH(continue_consolidated(consolidated, changed, quiet(fresh_dir("branch-bad"))),
+                    Catch::Contains("differs from the one consolidated"));
+}
+
 TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
   TriaxialCase c = tiny_case("rigid");
   c.consolidation.max_steps = 300;  // far too few to reach sigma_3

@@ -101,12 +101,24 @@ TEST_CASE("explicit membrane: total energy is conserved without damping", "[fem]
   CHECK(worst < 0.01);
 }
 
-TEST_CASE("explicit membrane: an inverted element is reported with its id", "[fem][explicit]") {
+TEST_CASE("explicit membrane: a collapsed element is reported with its id", "[fem][explicit]") {
   const auto mesh = rectangle(0.01, 0.01, 2, 2);
   ExplicitMembrane membrane(mesh, latex(0.0));
   CHECK_NOTHROW(membrane.check_elements(0));
-  membrane.positions()[4] = Vector3d(0.02, 0.02, 0.0);  // the centre node pushed past the corner
+  CHECK(membrane.folded_elements() == 0);
+  // The centre node moved onto the corner node 0: the triangles sharing both have zero area.
+  membrane.positions()[4] = membrane.positions()[0];
   CHECK_THROWS_WITH(membrane.check_elements(17), Catch::Contains("element") && Catch::Contains("step 17"));
+}
+
+TEST_CASE("explicit membrane: folded elements are counted, a turned-over sheet is not an error", "[fem][explicit]") {
+  const auto mesh = rectangle(0.01, 0.01, 2, 2);
+  ExplicitMembrane membrane(mesh, latex(0.0));
+  // Rigid rotation by pi about the x axis: every normal reverses, nothing is strained.
+  for (auto& x : membrane.positions()) x = Vector3d(x.x(), -x.y(), -x.z());
+  CHECK_NOTHROW(membrane.check_elements(3));
+  CHECK(membrane.folded_elements() == static_cast<int>(mesh.triangles.size()));
+  CHECK(membrane.compute_forces() == Approx(0.0).margin(1e-20));  // no strain energy
 }
 
 TEST_CASE("explicit membrane: invalid parameters name the key", "[fem][explicit]") {

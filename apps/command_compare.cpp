@@ -1,0 +1,82 @@
+// `flexmem compare`: rigid, ball and FEM boundaries on one consolidated specimen.
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "apps/commands.hpp"
+#include "coupling/plot_script.hpp"
+#include "coupling/triaxial_case.hpp"
+#include "coupling/triaxial_compare.hpp"
+#include "meshes/error.hpp"
+
+namespace flexmem::apps {
+namespace {
+
+struct CompareCommandOptions {
+  std::string case_file;
+  std::string out = "compare-out";
+  std::string boundaries = "rigid,ball,fem";
+  bool quick = false, no_plots = false, quiet = false;
+  int threads = -1;
+};
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+void run(const CompareCommandOptions& o) {
+  coupling::TriaxialCase c = o.case_file.empty() ? coupling::default_triaxial_case() : coupling::read_triaxial_case(o.case_file);
+  if (o.quick) c = coupling::quick_variant(c);
+  if (o.threads >= 0) c.run.threads = o.threads;
+  coupling::CompareOptions options;
+  options.out_dir = o.out;
+  options.boundaries = split_list(o.boundaries);
+  options.quiet = o.quiet;
+  const auto rows = coupling::run_comparison(c, options);
+  std::printf("comparison on one consolidated specimen: %s/compare.csv\n", o.out.c_str());
+  std::printf("  %-6s %10s %8s %10s %10s %10s %8s\n", "", "peak q", "at eps_a", "q final", "eps_v fin", "barrel", "a@peak");
+  for (const auto& r : rows) {
+    const auto& m = r.measures;
+    std::printf("  %-6s %7.2f kPa %6.2f %% %6.2f kPa %8.3f %% %8.2f %% %8.3f\n", r.boundary.c_str(), m.peak_q / 1e3,
+                100 * m.axial_strain_at_peak, m.final_q / 1e3, 100 * m.final_volumetric_strain, 100 * m.max_barrelling,
+                m.anisotropy_at_peak);
+  }
+  if (o.no_plots) return;
+  std::vector<std::string> args{"--overlay"};
+  for (const auto& r : rows) args.push_back(r.run_dir.string());
+  args.push_back("--out");
+  args.push_back(o.out);
+  try {
+    coupling::run_plot_script("plot_triaxial.py", args);
+    std::printf("figures: overlay PNGs written to %s\n", o.out.c_str());
+  } catch (const Error& e) {
+    std::printf("figures: %s\n", e.what());
+  }
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app) {
+  auto o = std::make_shared<CompareCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare",
+      "Triaxial test with several lateral boundaries on one consolidated specimen (consolidated once, each boundary\n"
+      "continues from that checkpoint); writes DIR/compare.csv and overlay figures. Run it again to continue after an\n"
+      "interruption.");
+  cmd->add_option("case", o->case_file, "TOML case file (cases/*.toml); its test.boundary is ignored")->check(CLI::ExistingFile);
+  cmd->add_option("--boundaries", o->boundaries, "comma-separated list of rigid, ball, fem")->capture_default_str();
+  cmd->add_option("--out,-o", o->out, "output folder: consolidated/, one folder per boundary, compare.csv, overlay PNGs")
+      ->capture_default_str();
+  cmd->add_flag("--quick", o->quick, "small fast version: ~150 particles, to at most 3 % axial strain");
+  cmd->add_flag("--no-plots", o->no_plots, "do not draw the overlay figures");
+  cmd->add_flag("--quiet,-q", o->quiet, "no progress lines");
+  cmd->add_option("--threads", o->threads, "OpenMP threads (overrides run.threads; 0 = all)")->check(CLI::Range(0, 1024));
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace flexmem::apps
