@@ -63,6 +63,16 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
   if (std::sqrt(moved) > params_.skin) rebuild_bins(nodes);
   if (history_.size() < static_cast<std::size_t>(p.size())) history_.resize(p.size());
 
+  // Bounding sphere of each triangle now: a candidate whose sphere the particle cannot reach is
+  // skipped. Safe for the edge/vertex counting: a triangle sharing a reachable node always passes.
+  centroid_.resize(triangles_.size());
+  bound_.resize(triangles_.size());
+  for (std::size_t t = 0; t < triangles_.size(); ++t) {
+    const auto& tri = triangles_[t];
+    const Eigen::Vector3d c = (nodes[tri[0]] + nodes[tri[1]] + nodes[tri[2]]) / 3.0;
+    centroid_[t] = c;
+    bound_[t] = std::sqrt(std::max({(nodes[tri[0]] - c).squaredNorm(), (nodes[tri[1]] - c).squaredNorm(), (nodes[tri[2]] - c).squaredNorm()}));
+  }
   const auto& node_velocity = membrane.velocities();
   const auto& node_mass = membrane.masses();
   auto& reactions = membrane.external_force();
@@ -70,6 +80,11 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
   stats_.normal_force_sum = 0.0;
   for (int i = 0; i < p.size(); ++i) {
     bins_->candidates(p.position[i], scratch_);
+    const double touch = p.radius[i] + params_.surface_offset;
+    std::erase_if(scratch_, [&](int t) {
+      const double r = touch + bound_[t];
+      return (p.position[i] - centroid_[t]).squaredNorm() >= r * r;
+    });
     if (scratch_.empty() && history_[i].empty()) continue;
     const auto contacts = sphere_triangle_contacts(p.position[i], p.radius[i], params_.surface_offset, nodes,
                                                    triangles_, topology_, scratch_);

@@ -67,6 +67,8 @@ class MembraneContacts {
   std::vector<std::vector<History>> history_;
   Stats stats_;
   std::vector<int> scratch_;
+  std::vector<Eigen::Vector3d> centroid_;  // per triangle, this step
+  std::vector<double> bound_;              // m, centroid-to-vertex radius, this step
 };
 
 }  // namespace flexmem::coupling
