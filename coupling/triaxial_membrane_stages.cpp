@@ -33,10 +33,8 @@ void TriaxialRun::add_membrane_material() {
   self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
   self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
   sys_->set_contact(st_.mat_membrane, st_.mat_membrane, self);
-  dem::LinearContactParams off;
-  off.normal_stiffness = off_stiffness;
-  sys_->set_contact(st_.mat_membrane, st_.mat_platen, off);
-  sys_->set_contact(st_.mat_membrane, st_.mat_cylinder, off);
+  sys_->set_no_contact(st_.mat_membrane, st_.mat_platen);  // §5.1: membrane-platen contacts off
+  sys_->set_no_contact(st_.mat_membrane, st_.mat_cylinder);
 }
 
 // The membrane replaces the rigid cylinder: the specimen starts at rest, the wall goes.

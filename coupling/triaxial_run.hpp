@@ -28,9 +28,6 @@ namespace flexmem::coupling {
 namespace triaxial_detail {
 using Clock = std::chrono::steady_clock;
 inline constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-// The engine has no per-pair "no contact" switch: membrane-platen contacts get a stiffness
-// so small that their force (< 1e-10 N at cm overlaps) is nothing (issue 5: contacts off).
-inline constexpr double off_stiffness = 1e-9;
 inline constexpr std::int64_t update_interval = 10;  // steps between radius-expansion and platen-capture updates
 
 inline std::string fmt(const char* format, double a) {

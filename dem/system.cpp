@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "dem/validate_value.hpp"
+#include "meshes/validate_value.hpp"
 
 namespace flexmem::dem {
 namespace {
@@ -103,6 +103,15 @@ void DemSystem::set_contact(int a, int b, const LinearContactParams& p) {
   validate(p, pair_name(a, b));
   table_[a * table_size_ + b] = table_[b * table_size_ + a] = p;
   table_set_[a * table_size_ + b] = table_set_[b * table_size_ + a] = 1;
+  list_valid_ = false;
+}
+
+void DemSystem::set_no_contact(int a, int b) {
+  if (a < 0 || b < 0 || a >= table_size_ || b >= table_size_)
+    throw Error("set_no_contact: material ids " + std::to_string(a) + ", " + std::to_string(b) +
+                " must be in [0, " + std::to_string(table_size_) + ")");
+  table_[a * table_size_ + b] = table_[b * table_size_ + a] = LinearContactParams{};
+  table_set_[a * table_size_ + b] = table_set_[b * table_size_ + a] = no_contact;
   list_valid_ = false;
 }
 
@@ -218,6 +227,17 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
     }
   }
   NeighbourList fresh = build_neighbour_list(ref, p_.radius, skin_, exclusions_, working_threads());
+  if (std::find(table_set_.begin(), table_set_.end(), no_contact) != table_set_.end()) {
+    // Drop pairs of materials that never interact (rows stay sorted).
+    NeighbourList kept;
+    kept.row_start.assign(n + 1, 0);
+    for (int i = 0; i < n; ++i) {
+      for (int q = fresh.row_start[i]; q < fresh.row_start[i + 1]; ++q)
+        if (interacts(p_.material[i], p_.material[fresh.partner[q]])) kept.partner.push_back(fresh.partner[q]);
+      kept.row_start[i + 1] = kept.pairs();
+    }
+    fresh = std::move(kept);
+  }
   // Carry shear history over: both lists have sorted rows.
   std::vector<Vec3> shear(fresh.pairs(), Vec3::Zero());
   if (list_.row_start.size() == static_cast<std::size_t>(n) + 1) {
@@ -269,9 +289,11 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
   for (int i = 0; i < n; ++i) {
     const double reach = p_.radius[i] + skin_;
     for (int k = 0; k < P; ++k)
-      if (ref[i].dot(planes_[k].normal) - plane_built_[k] < reach) wall_candidates_[i] |= 1u << k;
+      if (interacts(planes_[k].material, p_.material[i]) && ref[i].dot(planes_[k].normal) - plane_built_[k] < reach)
+        wall_candidates_[i] |= 1u << k;
     for (std::size_t k = 0; k < cylinders_.size(); ++k) {
       const CylinderWall& c = cylinders_[k];
+      if (!interacts(c.material, p_.material[i])) continue;
       const Vec3 rel = ref[i] - c.axis_point;
       if (c.radius - (rel - rel.dot(c.axis) * c.axis).norm() < reach) wall_candidates_[i] |= 1u << (P + k);
     }
@@ -310,7 +332,7 @@ double DemSystem::estimate_critical_time_step() const {
   for (int i = 0; i < n; ++i) {
     const double reach = p_.radius[i] + skin_;
     for (const PlaneWall& w : planes_) {
-      if (!w.enabled || (p_.position[i] - w.point).dot(w.normal) >= reach) continue;
+      if (!w.enabled || !interacts(w.material, p_.material[i]) || (p_.position[i] - w.point).dot(w.normal) >= reach) continue;
       const LinearContactParams& c = contact_params(w.material, p_.material[i]);
       links.push_back({i, -1, w.normal, c.normal_stiffness, c.shear_stiffness});
     }
@@ -318,7 +340,7 @@ double DemSystem::estimate_critical_time_step() const {
       const Vec3 rel = p_.position[i] - w.axis_point;
       const Vec3 rad = rel - rel.dot(w.axis) * w.axis;
       const double rho = rad.norm();
-      if (!w.enabled || rho == 0.0 || w.radius - rho >= reach) continue;
+      if (!w.enabled || !interacts(w.material, p_.material[i]) || rho == 0.0 || w.radius - rho >= reach) continue;
       const LinearContactParams& c = contact_params(w.material, p_.material[i]);
       links.push_back({i, -1, rad / rho, c.normal_stiffness, c.shear_stiffness});
     }
@@ -965,7 +987,7 @@ EnergyBook DemSystem::energy() const {
     for (int k = 0; k < P; ++k) {
       const PlaneWall& w = planes_[k];
       const double d = (p_.position[i] - w.point).dot(w.normal);
-      if (!w.enabled || d >= ri) continue;
+      if (!w.enabled || !interacts(w.material, p_.material[i]) || d >= ri) continue;
       const LinearContactParams& c = table_[w.material * table_size_ + p_.material[i]];
       e.contact_spring += 0.5 * c.normal_stiffness * (ri - d) * (ri - d) +
                           0.5 * c.shear_stiffness * wall_shear_[k][i].squaredNorm();
@@ -975,7 +997,7 @@ EnergyBook DemSystem::energy() const {
       const Vec3 rel = p_.position[i] - w.axis_point;
       const double rho = (rel - rel.dot(w.axis) * w.axis).norm();
       const double d = w.radius - rho;
-      if (!w.enabled || d >= ri) continue;
+      if (!w.enabled || !interacts(w.material, p_.material[i]) || d >= ri) continue;
       const LinearContactParams& c = table_[w.material * table_size_ + p_.material[i]];
       e.contact_spring += 0.5 * c.normal_stiffness * (ri - d) * (ri - d) +
                           0.5 * c.shear_stiffness * wall_shear_[P + k][i].squaredNorm();

@@ -63,6 +63,9 @@ class DemSystem {
   // ---- set-up (any of these invalidates the neighbour list; history is kept)
   int add_material(const Material& m);                  // validated; returns its id
   void set_contact(int material_a, int material_b, const LinearContactParams& p);  // validated, symmetric
+  // The two materials never interact: no list entry, no wall contact, nothing in the step estimate.
+  void set_no_contact(int material_a, int material_b);
+  bool interacts(int material_a, int material_b) const { return table_set_[material_a * table_size_ + material_b] != no_contact; }
   // Solid sphere of the material's density (scaled): m = 4/3 pi r^3 rho s, I = 0.4 m r^2.
   int add_particle(const Vec3& position, double radius, int material,
                    const Vec3& velocity = Vec3::Zero(), const Vec3& angular_velocity = Vec3::Zero());
@@ -150,7 +153,8 @@ class DemSystem {
   std::vector<Material> materials_;
   int table_size_ = 0;
   std::vector<LinearContactParams> table_;
-  std::vector<unsigned char> table_set_;
+  std::vector<unsigned char> table_set_;  // 0 unset, 1 set, no_contact
+  static constexpr unsigned char no_contact = 2;
   std::vector<BondParams> bond_params_;
   std::vector<Bond> bonds_;
   PairExclusions exclusions_;

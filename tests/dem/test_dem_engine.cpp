@@ -161,3 +161,38 @@ TEST_CASE("density scaling scales inertia, not weight, gravity gives free fall",
   CHECK(sys.particles().position[0].z() == Approx(-0.5 * 9.81 * 0.01).epsilon(1e-9));
   CHECK(sys.particles().position[1].z() == Approx(-0.5 * 0.0981 * 0.01).epsilon(1e-9));
 }
+
+TEST_CASE("no contact between two materials: they pass through each other and a wall, free fall exact", "[dem][no_contact]") {
+  DemConfig cfg;
+  cfg.gravity = {0, 0, -9.81};
+  DemSystem sys(cfg);
+  const int a = sys.add_material({2500.0, 1.0, 0.0});
+  const int b = sys.add_material({2500.0, 1.0, 0.0});
+  const int wall = sys.add_material({2500.0, 1.0, 0.0});
+  sys.set_contact(a, a, elastic_law(1e5));
+  sys.set_contact(b, b, elastic_law(1e5));
+  sys.set_contact(a, b, elastic_law(1e5));
+  sys.set_no_contact(a, b);          // replaces the law just set
+  sys.set_contact(wall, a, elastic_law(1e5));
+  sys.set_no_contact(wall, b);
+  PlaneWall floor;
+  floor.material = wall;
+  sys.add_plane_wall(floor);
+  // Particle 0 (a) rests on the floor; particle 1 (b) starts overlapping it and falls through both.
+  const double r = 1e-3, z0 = 1.5e-3;
+  sys.add_particle({0, 0, r}, r, a);
+  sys.add_particle({0, 0, z0}, r, b);
+  CHECK(sys.interacts(a, a));
+  CHECK_FALSE(sys.interacts(b, a));
+  const double dt = 0.2 * sys.critical_time_step();
+  const int steps = 2000;
+  sys.run(steps, dt);
+  const double t = steps * dt;
+  // Velocity Verlet integrates constant acceleration exactly: z = z0 - g t^2 / 2.
+  CHECK(sys.particles().position[1].z() == Approx(z0 - 0.5 * 9.81 * t * t).epsilon(1e-12));
+  // Particle 0 is held by the floor: undamped, it oscillates between overlap 0 and 2 m g / k.
+  const double sag = 9.81 * 4.0 / 3.0 * M_PI * r * r * r * 2500.0 / 1e5;
+  CHECK(r - sys.particles().position[0].z() >= -1e-15);
+  CHECK(r - sys.particles().position[0].z() <= 2.0 * sag * (1 + 1e-6));
+  CHECK(sys.pair_contact_count() == 0);
+}
