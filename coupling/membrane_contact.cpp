@@ -18,7 +18,8 @@ MembraneContacts::MembraneContacts(const meshes::SurfaceMesh& mesh, const Membra
     throw Error(msg.str());
   }
   if (!(params.surface_offset >= 0.0)) throw Error("membrane surface offset must be >= 0");
-  reach_ = max_particle_radius + params.surface_offset + params.skin;
+  // The bins serve the per-particle lists, which are built with one more skin of reach.
+  reach_ = max_particle_radius + params.surface_offset + 2.0 * params.skin;
   rebuild_bins(mesh.nodes);
 }
 
@@ -26,6 +27,49 @@ void MembraneContacts::rebuild_bins(const std::vector<Eigen::Vector3d>& nodes) {
   bins_.emplace(nodes, triangles_, std::max(reach_, 1e-12), reach_);
   built_at_ = nodes;
   ++stats_.bin_builds;
+}
+
+// Per particle, the triangles it could touch while it and the nodes together move less than the
+// skin (Verlet idea): a triangle with a point within touch of the particle now had one within
+// touch + (particle + node displacement) when the list was built. Lists keep ascending triangle
+// order, so the contacts are summed in the same order whenever they were built.
+void MembraneContacts::update_near_lists(const dem::Particles& p, const std::vector<Eigen::Vector3d>& nodes) {
+  bool rebuild = near_.size() != static_cast<std::size_t>(p.size());
+  if (!rebuild) {
+    double dp = 0.0, dn = 0.0;
+    for (int i = 0; i < p.size(); ++i) dp = std::max(dp, (p.position[i] - near_particles_[i]).squaredNorm());
+    for (std::size_t k = 0; k < nodes.size(); ++k) dn = std::max(dn, (nodes[k] - near_nodes_[k]).squaredNorm());
+    node_drift_ = std::sqrt(dn);
+    rebuild = std::sqrt(dp) + node_drift_ > params_.skin;
+  }
+  if (!rebuild) return;
+  node_drift_ = 0.0;
+  double moved = 0.0;
+  for (std::size_t k = 0; k < nodes.size(); ++k) moved = std::max(moved, (nodes[k] - built_at_[k]).squaredNorm());
+  if (std::sqrt(moved) > params_.skin) rebuild_bins(nodes);
+  std::vector<Eigen::Vector3d>& centroid = centroid_;
+  std::vector<double>& bound = bound_;
+  centroid.resize(triangles_.size());
+  bound.resize(triangles_.size());
+  for (std::size_t t = 0; t < triangles_.size(); ++t) {
+    const auto& tri = triangles_[t];
+    centroid[t] = (nodes[tri[0]] + nodes[tri[1]] + nodes[tri[2]]) / 3.0;
+    bound[t] = std::sqrt(std::max({(nodes[tri[0]] - centroid[t]).squaredNorm(), (nodes[tri[1]] - centroid[t]).squaredNorm(),
+                                   (nodes[tri[2]] - centroid[t]).squaredNorm()}));
+  }
+  near_.resize(p.size());
+  for (int i = 0; i < p.size(); ++i) {
+    bins_->candidates(p.position[i], scratch_);
+    const double reach = p.radius[i] + params_.surface_offset + params_.skin;
+    near_[i].clear();
+    for (int t : scratch_) {
+      const double r = reach + bound[t];
+      if ((p.position[i] - centroid[t]).squaredNorm() < r * r) near_[i].push_back(t);
+    }
+  }
+  near_particles_ = p.position;
+  near_nodes_ = nodes;
+  ++stats_.list_builds;
 }
 
 MembraneContactState MembraneContacts::state() const {
@@ -58,31 +102,24 @@ void MembraneContacts::set_state(const MembraneContactState& s) {
 
 int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, double dt) {
   const auto& nodes = membrane.positions();
-  double moved = 0.0;
-  for (std::size_t k = 0; k < nodes.size(); ++k) moved = std::max(moved, (nodes[k] - built_at_[k]).squaredNorm());
-  if (std::sqrt(moved) > params_.skin) rebuild_bins(nodes);
   if (history_.size() < static_cast<std::size_t>(p.size())) history_.resize(p.size());
+  update_near_lists(p, nodes);
 
-  // Bounding sphere of each triangle now: a candidate whose sphere the particle cannot reach is
-  // skipped. Safe for the edge/vertex counting: a triangle sharing a reachable node always passes.
-  centroid_.resize(triangles_.size());
-  bound_.resize(triangles_.size());
-  for (std::size_t t = 0; t < triangles_.size(); ++t) {
-    const auto& tri = triangles_[t];
-    const Eigen::Vector3d c = (nodes[tri[0]] + nodes[tri[1]] + nodes[tri[2]]) / 3.0;
-    centroid_[t] = c;
-    bound_[t] = std::sqrt(std::max({(nodes[tri[0]] - c).squaredNorm(), (nodes[tri[1]] - c).squaredNorm(), (nodes[tri[2]] - c).squaredNorm()}));
-  }
+  // A listed triangle whose bounding sphere (from the list build, grown by the nodes' drift since:
+  // the centroid moves <= drift, the radius grows <= 2 drift) the particle cannot reach is skipped.
+  // Safe for the edge/vertex counting: a triangle sharing a reachable node always passes.
+  const double grow = 3.0 * node_drift_;
   const auto& node_velocity = membrane.velocities();
   const auto& node_mass = membrane.masses();
   auto& reactions = membrane.external_force();
   stats_.contacts = 0;
   stats_.normal_force_sum = 0.0;
   for (int i = 0; i < p.size(); ++i) {
-    bins_->candidates(p.position[i], scratch_);
+    if (near_[i].empty() && history_[i].empty()) continue;
+    scratch_ = near_[i];
     const double touch = p.radius[i] + params_.surface_offset;
     std::erase_if(scratch_, [&](int t) {
-      const double r = touch + bound_[t];
+      const double r = touch + bound_[t] + grow;
       return (p.position[i] - centroid_[t]).squaredNorm() >= r * r;
     });
     if (scratch_.empty() && history_[i].empty()) continue;
@@ -101,14 +138,18 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
       // Inherit the nearest old spring within one radius, turned into the new tangent plane.
       Eigen::Vector3d shear = Eigen::Vector3d::Zero();
       double nearest = p.radius[i] * p.radius[i];
+      const History* inherited = nullptr;
       for (const History& h : history_[i]) {
         const double d2 = (h.point - c.point).squaredNorm();
         if (d2 < nearest) {
           nearest = d2;
-          const Eigen::Vector3d tangential = h.shear - h.shear.dot(c.normal) * c.normal;
-          const double norm = tangential.norm();
-          shear = norm > 0.0 ? Eigen::Vector3d(tangential * (h.shear.norm() / norm)) : Eigen::Vector3d::Zero();
+          inherited = &h;
         }
+      }
+      if (inherited) {
+        const Eigen::Vector3d tangential = inherited->shear - inherited->shear.dot(c.normal) * c.normal;
+        const double norm = tangential.norm();
+        if (norm > 0.0) shear = tangential * (inherited->shear.norm() / norm);
       }
       const double meff = surface_mass > 0.0 ? dem::effective_mass(p.mass[i], surface_mass) : p.mass[i];
       const dem::LinearContactCoeffs coeffs{params_.law.normal_stiffness, params_.law.shear_stiffness,

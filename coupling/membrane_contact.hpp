@@ -19,7 +19,7 @@ namespace flexmem::coupling {
 struct MembraneContactParams {
   dem::LinearContactParams law;  // kn, kt, mu, damping (per contact)
   double surface_offset = 0.0;   // m, half the membrane thickness
-  double skin = 0.0;             // m, > 0: nodes may move this far before the triangle bins are rebuilt
+  double skin = 0.0;             // m, > 0: particles plus nodes may move this far before the candidate lists are rebuilt
 };
 
 // The evolving part (shear springs and the positions the bins were built at), for checkpoints.
@@ -43,6 +43,7 @@ class MembraneContacts {
     int contacts = 0;
     double normal_force_sum = 0.0;  // N
     int bin_builds = 0;
+    int list_builds = 0;  // per-particle candidate lists
   };
   const Stats& stats() const { return stats_; }
   const MembraneContactParams& params() const { return params_; }
@@ -66,9 +67,13 @@ class MembraneContacts {
   };
   std::vector<std::vector<History>> history_;
   Stats stats_;
+  void update_near_lists(const dem::Particles& p, const std::vector<Eigen::Vector3d>& nodes);
+  std::vector<std::vector<int>> near_;      // per particle: triangles it may touch (ascending)
+  std::vector<Eigen::Vector3d> near_particles_, near_nodes_;  // positions the lists were built at
   std::vector<int> scratch_;
-  std::vector<Eigen::Vector3d> centroid_;  // per triangle, this step
-  std::vector<double> bound_;              // m, centroid-to-vertex radius, this step
+  std::vector<Eigen::Vector3d> centroid_;  // per triangle, at the list build
+  std::vector<double> bound_;              // m, centroid-to-vertex radius at the list build
+  double node_drift_ = 0.0;                // m, largest node displacement since the list build
 };
 
 }  // namespace flexmem::coupling

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 namespace flexmem::coupling {
 
@@ -75,8 +74,13 @@ std::vector<SphereTriangleContact> sphere_triangle_contacts(const Eigen::Vector3
   const double reach = radius + surface_offset;
   std::vector<SphereTriangleContact> out;
   // Edge and vertex hits, keyed by their global nodes (vertex: {v, -1}), with how many
-  // candidate triangles reported them.
-  std::map<std::array<int, 2>, std::pair<SphereTriangleContact, int>> features;
+  // candidate triangles reported them (a handful per sphere: a flat list, searched linearly).
+  struct Feature {
+    std::array<int, 2> key;
+    SphereTriangleContact contact;
+    int reports;
+  };
+  std::vector<Feature> features;
   for (int t : candidates) {
     const auto& tri = triangles[t];
     const ClosestPoint q = closest_point_on_triangle(centre, nodes[tri[0]], nodes[tri[1]], nodes[tri[2]]);
@@ -94,12 +98,17 @@ std::vector<SphereTriangleContact> sphere_triangle_contacts(const Eigen::Vector3
       const int other = tri[q.local_nodes[1]];
       key = {std::min(key[0], other), std::max(key[0], other)};
     }
-    auto [it, inserted] = features.try_emplace(key, c, 0);
-    ++it->second.second;
+    auto it = std::find_if(features.begin(), features.end(), [&](const Feature& f) { return f.key == key; });
+    if (it == features.end()) {
+      features.push_back({key, c, 1});  // the first triangle to report it supplies the contact
+    } else {
+      ++it->reports;
+    }
   }
-  for (const auto& [key, hit] : features) {
-    const int sharing = key[1] < 0 ? topology.triangles_at_node[key[0]] : topology.triangles_at_edge(key[0], key[1]);
-    if (hit.second == sharing) out.push_back(hit.first);
+  std::sort(features.begin(), features.end(), [](const Feature& a, const Feature& b) { return a.key < b.key; });
+  for (const Feature& f : features) {
+    const int sharing = f.key[1] < 0 ? topology.triangles_at_node[f.key[0]] : topology.triangles_at_edge(f.key[0], f.key[1]);
+    if (f.reports == sharing) out.push_back(f.contact);
   }
   return out;
 }
