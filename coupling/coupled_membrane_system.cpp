@@ -56,8 +56,23 @@ double membrane_contact_critical_time_step(const dem::Particles& particles, cons
 }
 
 double CoupledMembraneSystem::critical_time_step() {
-  return std::min({dem_.critical_time_step(), membrane_.critical_time_step(),
-                   membrane_contact_critical_time_step(dem_.particles(), membrane_, contacts_.params().law.normal_stiffness)});
+  const double dem = dem_.critical_time_step(), elements = membrane_.critical_time_step();
+  const auto& law = contacts_.params().law;
+  double dt = std::min({dem, elements, membrane_contact_critical_time_step(dem_.particles(), membrane_, law.normal_stiffness)});
+  // Springs in parallel add: 1 / dt^2 = 1 / dt_own^2 + k_contacts / (2 m), with the particles'
+  // rotation (I = 0.4 m r^2, arm r: k r^2 / (0.8 I)) where the shear springs act; the DEM's and the
+  // elements' own estimates are their smallest, so this stays on the safe side.
+  const dem::Particles& p = dem_.particles();
+  const auto& count = contacts_.particle_contacts();
+  const double per_mass = std::max(law.normal_stiffness / 2.0, law.shear_stiffness / 0.8);
+  for (std::size_t i = 0; i < count.size() && i < static_cast<std::size_t>(p.size()); ++i)
+    if (count[i] > 0) dt = std::min(dt, 1.0 / std::sqrt(1.0 / (dem * dem) + count[i] * per_mass / p.mass[i]));
+  const auto& weight = contacts_.node_contact_weight();
+  const auto& m = membrane_.masses();
+  const double k_node = std::max(law.normal_stiffness, law.shear_stiffness) / 2.0;
+  for (std::size_t k = 0; k < weight.size(); ++k)
+    if (weight[k] > 0.0 && m[k] > 0.0) dt = std::min(dt, 1.0 / std::sqrt(1.0 / (elements * elements) + weight[k] * k_node / m[k]));
+  return dt;
 }
 
 }  // namespace flexmem::coupling

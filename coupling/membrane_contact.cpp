@@ -113,6 +113,8 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
   const auto& node_mass = membrane.masses();
   auto& reactions = membrane.external_force();
   stats_.contacts = 0;
+  particle_contacts_.assign(p.size(), 0);
+  node_weight_.assign(nodes.size(), 0.0);
   stats_.normal_force_sum = 0.0;
   for (int i = 0; i < p.size(); ++i) {
     if (near_[i].empty() && history_[i].empty()) continue;
@@ -163,7 +165,11 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
       p.force[i] += force;
       p.torque[i] -= p.radius[i] * Eigen::Vector3d(f.torque_arm[0], f.torque_arm[1], f.torque_arm[2]);
       const auto node_forces = node_reactions(c.barycentric, force);
-      for (int k = 0; k < 3; ++k) reactions[tri[k]] += node_forces[k];
+      for (int k = 0; k < 3; ++k) {
+        reactions[tri[k]] += node_forces[k];
+        node_weight_[tri[k]] += c.barycentric[k] * c.barycentric[k];  // the spring seen by the node: w^2 k
+      }
+      ++particle_contacts_[i];
       next.push_back({c.point, shear});
       ++stats_.contacts;
       stats_.normal_force_sum += f.normal_force;

@@ -47,6 +47,10 @@ class MembraneContacts {
   };
   const Stats& stats() const { return stats_; }
   const MembraneContactParams& params() const { return params_; }
+  // Of the last apply(): contacts per particle, and per node the sum of squared barycentric
+  // weights (its share of the contact springs), for the time-step estimate.
+  const std::vector<int>& particle_contacts() const { return particle_contacts_; }
+  const std::vector<double>& node_contact_weight() const { return node_weight_; }
 
   MembraneContactState state() const;
   void set_state(const MembraneContactState& state);  // rebuilds the bins where they were built
@@ -71,6 +75,8 @@ class MembraneContacts {
   std::vector<std::vector<int>> near_;      // per particle: triangles it may touch (ascending)
   std::vector<Eigen::Vector3d> near_particles_, near_nodes_;  // positions the lists were built at
   std::vector<int> scratch_;
+  std::vector<int> particle_contacts_;
+  std::vector<double> node_weight_;
   std::vector<Eigen::Vector3d> centroid_;  // per triangle, at the list build
   std::vector<double> bound_;              // m, centroid-to-vertex radius at the list build
   double node_drift_ = 0.0;                // m, largest node displacement since the list build

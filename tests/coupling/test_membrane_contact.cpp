@@ -154,3 +154,36 @@ TEST_CASE("membrane contact: sphere and free membrane exchange momentum exactly"
   CHECK(touched > 10);
   CHECK((momentum() - before).norm() < 1e-12 * before.norm());
 }
+
+TEST_CASE("membrane contact: the coupled stable step counts every contact of a particle", "[coupling][membrane]") {
+  // A floor (z = 0) and a wall (x = 0) of triangles, one mesh; a sphere in the corner touches both.
+  const auto floor = testing::flat_lattice(8, 8, 1e-3);
+  meshes::SurfaceMesh corner = floor;
+  const int n = static_cast<int>(floor.nodes.size());
+  for (const auto& x : floor.nodes) corner.nodes.emplace_back(0.0, x.y(), x.x() + 0.2e-3);  // the wall, clear of the floor
+  for (const auto& t : floor.triangles) corner.triangles.push_back({t[0] + n, t[2] + n, t[1] + n});  // normal +x
+  fem::ExplicitMembraneParams heavy = latex(0.0);
+  heavy.mass_scaling = 1e6;  // nodes far heavier than the sphere: the sphere sets the step
+  fem::ExplicitMembrane membrane(corner, heavy);
+  for (int v = 0; v < static_cast<int>(corner.nodes.size()); ++v) membrane.prescribe_velocity(v, Vector3d::Zero());
+  const double r = 1e-3, overlap = 1e-5;
+  dem::DemSystem dem = one_sphere(Vector3d(r - overlap, 3e-3, r - overlap), r, Vector3d::Zero(), 0.0);
+  auto law = contact_law();
+  law.law.normal_stiffness = 2e5;
+  law.law.shear_stiffness = 1e5;
+  coupling::MembraneContacts contacts(corner, law, r);
+  coupling::CoupledMembraneSystem coupled(dem, membrane, contacts);
+  const double before = coupled.critical_time_step();  // no contact evaluated yet: one spring at most
+  coupled.step(1e-9);
+  REQUIRE(contacts.stats().contacts == 2);
+  const double after = coupled.critical_time_step();
+  CHECK(after < before);
+  // By hand: one normal spring per axis, omega^2 = kn / m; the central-difference limit 2 / omega
+  // is exceeded by no estimate; the rotation (I = 0.4 m r^2) with two shear springs, omega^2 =
+  // 2 kt r^2 / I, is the stiffer mode here.
+  const double m = dem.particles().mass[0];
+  const double inertia = 0.4 * m * r * r;
+  CHECK(after <= 2.0 / std::sqrt(law.law.normal_stiffness / m));
+  CHECK(after <= 2.0 / std::sqrt(2.0 * law.law.shear_stiffness * r * r / inertia));
+  CHECK(after >= 0.25 * 2.0 / std::sqrt(2.0 * law.law.shear_stiffness * r * r / inertia));  // not needlessly small
+}
