@@ -1,6 +1,6 @@
 #include "dem/material.hpp"
 
-#include "dem/validate_value.hpp"
+#include "meshes/validate_value.hpp"
 
 namespace flexmem::dem {
 

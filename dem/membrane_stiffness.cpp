@@ -1,10 +1,8 @@
 #include "dem/membrane_stiffness.hpp"
 
 #include <cmath>
-#include <sstream>
 
-#include "dem/validate_value.hpp"
-#include "meshes/error.hpp"
+#include "meshes/validate_value.hpp"
 
 namespace flexmem::dem {
 namespace {
@@ -22,11 +20,9 @@ void validate_ball_membrane(double E, double nu, double t) {
   require_positive("membrane", "youngs", E, "Pa");
   require_positive("membrane", "thickness", t, "m");
   if (!std::isfinite(nu) || nu <= -1.0 || nu > 1.0 / 3.0) {
-    std::ostringstream msg;
-    msg << "poisson = " << nu
-        << " is outside (-1, 1/3] for the ball membrane (Ks < 0 above 1/3: a lattice of normal and shear"
-           " springs cannot represent it); use --model fem (accepts up to 0.5)";
-    throw Error(msg.str());
+    reject("membrane", "poisson", nu, "",
+           "in (-1, 1/3] for the ball membrane (Ks < 0 above 1/3: a lattice of normal and shear springs"
+           " cannot represent it); use --model fem (accepts up to 0.5)");
   }
 }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "dem/validate_value.hpp"
+#include "meshes/validate_value.hpp"
 
 namespace flexmem::dem {
 

@@ -141,8 +141,10 @@ SpecimenVolume specimen_volume(const std::vector<std::array<int, 3>>& triangles,
     for (const Point& p : poly) centroid += p;
     centroid /= static_cast<double>(poly.size());
     surface_term += (centroid - c).dot(area_vector(poly));  // Eq. 28, origin moved to c (closed surface)
+    // Eq. 29 with signed volumes: where the surface folds back (not star-shaped from c) the
+    // tetrahedra seen from behind subtract, so the sum stays exact; the paper's |.| over-counts there.
     for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
-      tetrahedra += std::abs((poly[0] - c).cross(poly[i] - c).dot(poly[i + 1] - c)) / 6.0;  // Eq. 29
+      tetrahedra += (poly[0] - c).cross(poly[i] - c).dot(poly[i + 1] - c) / 6.0;  // Eq. 29
     }
   }
   if (kept_triangles == 0) throw Error("specimen volume: no membrane triangle lies between the platens");
@@ -155,7 +157,8 @@ SpecimenVolume specimen_volume(const std::vector<std::array<int, 3>>& triangles,
   }
 
   // Platen faces: fans from the axis point on each plane, traversing each edge against the membrane.
-  auto face = [&](const std::vector<Segment>& cut, double plane, double& area) {
+  // `outward_area` is the face's area vector along its outward normal (+z top, -z bottom).
+  auto face = [&](const std::vector<Segment>& cut, double plane, double outward_z, double& outward_area) {
     const Point o(c.x(), c.y(), plane);
     Point a = Point::Zero();
     double term = 0.0;
@@ -164,15 +167,20 @@ SpecimenVolume specimen_volume(const std::vector<std::array<int, 3>>& triangles,
       a += tri_area;
       term += ((o + p + q) / 3.0 - c).dot(tri_area);
     }
-    area = std::abs(a.z());
+    outward_area = outward_z * a.z();
     return term;
   };
-  const double top_term = face(top_cut, top_z, out.top_area);
-  const double bottom_term = face(bottom_cut, bottom_z, out.bottom_area);
+  double top_outward = 0.0, bottom_outward = 0.0;
+  const double top_term = face(top_cut, top_z, +1.0, top_outward);
+  const double bottom_term = face(bottom_cut, bottom_z, -1.0, bottom_outward);
+  out.top_area = std::abs(top_outward);
+  out.bottom_area = std::abs(bottom_outward);
 
   out.divergence = (surface_term + top_term + bottom_term) / 3.0;  // Eq. 28 with the 1/3 (ERRATA)
-  // Eq. 29: one cone per platen face, each with its own area and apex height (ERRATA).
-  out.radial_polyhedron = tetrahedra + out.top_area * (top_z - c.z()) / 3.0 + out.bottom_area * (c.z() - bottom_z) / 3.0;
+  // Eq. 29: one cone per platen face, each with its own area and apex height (ERRATA); signed like
+  // the tetrahedra, so an apex outside the slab still gives the enclosed volume.
+  out.radial_polyhedron =
+      tetrahedra + top_outward * (top_z - c.z()) / 3.0 + bottom_outward * (c.z() - bottom_z) / 3.0;
   return out;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // Volume of a specimen enclosed by a triangulated membrane and two horizontal platens
 // (axis z), by the divergence theorem (Eq. 28, with the 1/3 of ERRATA.md) and by the
-// radial polyhedron (Eq. 29, one cone per platen face, ERRATA.md).
+// radial polyhedron (Eq. 29, one cone per platen face, ERRATA.md). Eq. 29 sums signed
+// tetrahedron volumes (the paper's |.| over-counts where the membrane folds into surface voids
+// and the surface is not star-shaped from the interior point), so it is exact for any closed surface.
 //
 // The membrane may extend beyond the platens: triangles are clipped to the slab
 // bottom_z <= z <= top_z and the two platen faces are closed by fans over the cut
@@ -16,7 +18,7 @@ namespace flexmem::dem {
 
 struct SpecimenVolume {
   double divergence = 0.0;         // m^3, Eq. 28: (1/3) sum x_c . n A over membrane and platen faces
-  double radial_polyhedron = 0.0;  // m^3, Eq. 29: tetrahedra to the membrane + cones to both platens
+  double radial_polyhedron = 0.0;  // m^3, Eq. 29: signed tetrahedra to the membrane + cones to both platens
   double bottom_area = 0.0;        // m^2, S_end of the bottom platen (cross-section of the surface there)
   double top_area = 0.0;           // m^2, S_end of the top platen
   double height = 0.0;             // m, top_z - bottom_z

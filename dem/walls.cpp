@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dem/validate_value.hpp"
+#include "meshes/validate_value.hpp"
 
 namespace flexmem::dem {
 namespace {

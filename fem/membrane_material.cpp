@@ -1,26 +1,17 @@
 #include "fem/membrane_material.hpp"
 
 #include <cmath>
-#include <sstream>
 
-#include "meshes/error.hpp"
+#include "meshes/validate_value.hpp"
 
 namespace flexmem::fem {
 
 void validate(const MembraneMaterial& m) {
-  auto positive = [](const char* name, double v, const char* unit) {
-    if (!std::isfinite(v) || v <= 0.0) {
-      std::ostringstream msg;
-      msg << name << " = " << v << " " << unit << " is invalid: it must be a finite number > 0";
-      throw Error(msg.str());
-    }
-  };
-  positive("youngs", m.youngs_modulus, "Pa");
-  positive("thickness", m.thickness, "m");
+  const char* what = "membrane material";
+  require_positive(what, "youngs", m.youngs_modulus, "Pa");
+  require_positive(what, "thickness", m.thickness, "m");
   if (!std::isfinite(m.poisson_ratio) || m.poisson_ratio <= -1.0 || m.poisson_ratio > 0.5) {
-    std::ostringstream msg;
-    msg << "poisson = " << m.poisson_ratio << " is outside (-1, 0.5] for the continuum (FEM) membrane";
-    throw Error(msg.str());
+    reject(what, "poisson", m.poisson_ratio, "", "in (-1, 0.5] for the continuum (FEM) membrane");
   }
 }
 

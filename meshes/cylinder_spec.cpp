@@ -4,38 +4,25 @@
 #include <sstream>
 
 #include "meshes/error.hpp"
+#include "meshes/validate_value.hpp"
 
 namespace flexmem::meshes {
-namespace {
-
-void require_positive(const char* name, double value, const char* unit) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream msg;
-    msg << name << " = " << value << " " << unit << " is invalid: it must be a finite number > 0";
-    throw Error(msg.str());
-  }
-}
-
-}  // namespace
 
 double requested_ball_radius(const CylinderSpec& spec) {
   return spec.ball_radius ? *spec.ball_radius : spec.radius / spec.ratio;
 }
 
 void validate(const CylinderSpec& spec) {
-  require_positive("radius", spec.radius, "m");
-  require_positive("height", spec.height, "m");
+  const char* what = "cylinder mesh";
+  require_positive(what, "radius", spec.radius, "m");
+  require_positive(what, "height", spec.height, "m");
   if (spec.ball_radius) {
-    require_positive("ball-radius", *spec.ball_radius, "m");
+    require_positive(what, "ball-radius", *spec.ball_radius, "m");
   } else {
-    require_positive("ratio", spec.ratio, "(R/r)");
+    require_positive(what, "ratio", spec.ratio, "(R/r)");
   }
-  if (!std::isfinite(spec.extension) || spec.extension < 0.0) {
-    std::ostringstream msg;
-    msg << "extension = " << spec.extension << " m is invalid: it must be a finite number >= 0";
-    throw Error(msg.str());
-  }
-  if (spec.element_size) require_positive("element-size", *spec.element_size, "m");
+  require_non_negative(what, "extension", spec.extension, "m");
+  if (spec.element_size) require_positive(what, "element-size", *spec.element_size, "m");
   const double r = requested_ball_radius(spec);
   // N = round(pi R / r) balls per ring (see hex_cylinder.cpp); a ring needs at least 6.
   const double balls = std::round(M_PI * spec.radius / r);

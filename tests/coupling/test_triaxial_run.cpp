@@ -106,7 +106,7 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   CHECK(start->axial_strain == 0.0);
   CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
   CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
-  CHECK(start->volume_radial >= start->volume_divergence * (1 - 1e-12));  // |tetrahedra| only add
+  CHECK(start->volume_radial == Approx(start->volume_divergence).epsilon(1e-9));  // signed Eqs. 28, 29: one closed surface
   REQUIRE(rec.snapshots.size() == 2);
   CHECK(rec.snapshots[0].membrane_position.size() == static_cast<std::size_t>(a.membrane_balls));
   CHECK(std::filesystem::exists(whole / "triaxial.xdmf"));

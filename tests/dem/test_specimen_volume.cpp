@@ -129,3 +129,92 @@ TEST_CASE("specimen volume: offset surface and bad input", "[specimen_volume]") 
   CHECK_THROWS_AS(specimen_volume(hex.mesh.triangles, hex.mesh.nodes, 0.0, 0.02, -1e-3), flexmem::Error);
   CHECK_THROWS_AS(specimen_volume(hex.mesh.triangles, hex.mesh.nodes, 1.0, 2.0), flexmem::Error);
 }
+
+namespace {
+
+// Eq. 29 as the paper prints it, |tetrahedra| from c plus the two platen cones, for a tube ending
+// on the platen planes (no clipping): what the signed sum replaces.
+double unsigned_radial_polyhedron(const std::vector<std::array<int, 3>>& triangles, const std::vector<Vector3d>& x,
+                                  const Vector3d& c, double end_area, double height) {
+  double sum = 0.0;
+  for (const auto& t : triangles) sum += std::abs((x[t[0]] - c).cross(x[t[1]] - c).dot(x[t[2]] - c)) / 6.0;
+  return sum + end_area * height / 3.0;
+}
+
+}  // namespace
+
+TEST_CASE("specimen volume: L-shaped prism not star-shaped from the apex, clipped at the platens", "[specimen_volume]") {
+  // Lateral surface of a prism over the L of three a x a squares (area 3 a^2, counter-clockwise),
+  // each side split in 4, from z = -e to H + e in 7 rows; the platens cut it between rows.
+  const double a = 0.02, e = 0.004, H = 0.05;
+  const std::vector<Eigen::Vector2d> corners = {{0, 0}, {2 * a, 0}, {2 * a, a}, {a, a}, {a, 2 * a}, {0, 2 * a}};
+  std::vector<Eigen::Vector2d> ring;
+  for (std::size_t k = 0; k < corners.size(); ++k)
+    for (int j = 0; j < 4; ++j) ring.push_back(corners[k] + (corners[(k + 1) % corners.size()] - corners[k]) * (j / 4.0));
+  const int n = static_cast<int>(ring.size()), levels = 7;
+  std::vector<Vector3d> x;
+  for (int l = 0; l < levels; ++l)
+    for (const auto& p : ring) x.emplace_back(p.x(), p.y(), -e + (H + 2 * e) * l / (levels - 1));
+  std::vector<std::array<int, 3>> triangles;
+  for (int l = 0; l + 1 < levels; ++l)
+    for (int i = 0; i < n; ++i) {
+      const int p = l * n + i, q = l * n + (i + 1) % n;  // outward normal: (edge x z) for a CCW polygon
+      triangles.push_back({p, q, q + n});
+      triangles.push_back({p, q + n, p + n});
+    }
+  const double zb = 0.0, zt = H;  // between rows: the top and bottom rows of triangles are clipped
+  // Apex in the lower arm at (1.7a, 0.3a): the face x = a, a < y < 2a faces away from it.
+  const Vector3d c(1.7 * a, 0.3 * a, 0.5 * H);
+  const auto v = specimen_volume(triangles, x, zb, zt, 0.0, c);
+  const double exact = 3 * a * a * (zt - zb);  // prism: base area x height
+  CHECK(v.divergence == Approx(exact).epsilon(1e-12));
+  CHECK(v.radial_polyhedron == Approx(exact).epsilon(1e-12));
+  CHECK(v.top_area == Approx(3 * a * a).epsilon(1e-12));
+  CHECK(v.bottom_area == Approx(3 * a * a).epsilon(1e-12));
+
+  // The paper's |.| turns that face's tetrahedra (volume area a H x distance 0.7 a / 3) positive:
+  // it over-counts by 2 x 0.7 a^2 H / 3, i.e. 15.6 %. Same mesh cut at the platens, no clipping:
+  std::vector<Vector3d> y = x;
+  for (auto& p : y) p.z() = std::clamp(p.z(), zb, zt);
+  const double old = unsigned_radial_polyhedron(triangles, y, c, 3 * a * a, zt - zb);
+  CHECK(old == Approx(exact + 2.0 * 0.7 * a * a * (zt - zb) / 3.0).epsilon(1e-12));
+  const auto w = specimen_volume(triangles, y, zb, zt, 0.0, c);
+  CHECK(w.radial_polyhedron == Approx(exact).epsilon(1e-12));
+}
+
+TEST_CASE("specimen volume: membrane folded into grooves, cross-sections by Simpson", "[specimen_volume]") {
+  // Two rows near the platens pushed 3 mm inwards (the membrane entering the surface voids): seen
+  // from the apex at mid-height, the flank of each groove on its platen's side faces away.
+  const auto hex = tube(0.025, 0.1, 25.0, 0.0);
+  auto mesh = hex.mesh;
+  const double s = hex.row_spacing, depth = 0.003;
+  for (auto& p : mesh.nodes) {
+    const bool top_groove = std::abs(p.z() - (hex.height - 2 * s)) < 0.1 * s;
+    const bool bottom_groove = std::abs(p.z() - 2 * s) < 0.1 * s;
+    if (top_groove || bottom_groove) {
+      const double r = std::hypot(p.x(), p.y());
+      p.x() *= (r - depth) / r;
+      p.y() *= (r - depth) / r;
+    }
+  }
+  const Vector3d c(0.0, 0.0, 0.5 * hex.height);
+  int facing_away = 0;
+  for (const auto& t : mesh.triangles) {
+    const Vector3d& p = mesh.nodes[t[0]];
+    if ((p - c).cross(mesh.nodes[t[1]] - c).dot(mesh.nodes[t[2]] - c) < 0.0) ++facing_away;
+  }
+  REQUIRE(facing_away >= 2 * hex.balls_per_ring);  // not star-shaped from c
+
+  const auto v = specimen_volume(mesh.triangles, mesh.nodes, 0.0, hex.height, 0.0, c);
+  // Every band has its vertices on two planes, so its section area is quadratic in z: Simpson is exact.
+  double expected = 0.0;
+  for (int k = 0; k + 1 < hex.rows; ++k) {
+    const double lo = k * s, hi = (k + 1) * s, eps = 1e-9 * s;
+    expected += s / 6.0 * (section_area(mesh, lo + eps) + 4 * section_area(mesh, 0.5 * (lo + hi)) + section_area(mesh, hi - eps));
+  }
+  CHECK(v.divergence == Approx(expected).epsilon(1e-7));
+  CHECK(v.radial_polyhedron == Approx(expected).epsilon(1e-7));
+  const double old = unsigned_radial_polyhedron(mesh.triangles, mesh.nodes, c, v.top_area, hex.height);
+  INFO("grooved tube: exact " << expected << " m^3, unsigned Eq. 29 " << old << " m^3 (+" << 100 * (old / expected - 1) << " %)");
+  CHECK(old > expected * 1.05);  // the paper's |.| over-counts by about 10 % here
+}
