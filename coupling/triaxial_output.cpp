@@ -173,6 +173,9 @@ void write_record(H5File& f, const std::string& group, const TriaxialRecord& rec
     f.write(sg + "/particles/position", flatten(s.particle_position), {s.particle_position.size(), 3});
     f.write(sg + "/particles/velocity", flatten(s.particle_velocity), {s.particle_velocity.size(), 3});
     f.write(sg + "/particles/radius", s.particle_radius);
+    std::vector<std::int64_t> vertex(s.particle_position.size());  // one vertex cell per particle (XDMF topology)
+    for (std::size_t i = 0; i < vertex.size(); ++i) vertex[i] = static_cast<std::int64_t>(i);
+    f.write(sg + "/particles/vertex", vertex);
     f.write(sg + "/contacts/pairs", flatten_ints(s.contact_pairs), {s.contact_pairs.size(), 2});
     f.write(sg + "/contacts/normal_force", s.contact_normal_force);
     f.write(sg + "/membrane/position", flatten(s.membrane_position), {s.membrane_position.size(), 3});
@@ -239,7 +242,10 @@ std::string triaxial_xdmf(const TriaxialRecord& rec, const std::string& h5) {
     const std::string sg = snapshot_group("", k);
     const std::size_t n = s.particle_position.size();
     x << "    <Grid Name=\"particles_" << k << "\" GridType=\"Uniform\">\n      <Time Value=\"" << s.axial_strain << "\"/>\n";
-    x << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n";
+    // With explicit connectivity ParaView's XDMF reader makes one vertex cell per particle (without, none).
+    x << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n";
+    item(sg + "/particles/vertex", n, 1, "Int", 8);
+    x << "      </Topology>\n";
     x << "      <Geometry GeometryType=\"XYZ\">\n";
     item(sg + "/particles/position", n, 3, "Float", 8);
     x << "      </Geometry>\n      <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n";

@@ -109,7 +109,10 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   CHECK(start->volume_radial == Approx(start->volume_divergence).epsilon(1e-9));  // signed Eqs. 28, 29: one closed surface
   REQUIRE(rec.snapshots.size() == 2);
   CHECK(rec.snapshots[0].membrane_position.size() == static_cast<std::size_t>(a.membrane_balls));
-  CHECK(std::filesystem::exists(whole / "triaxial.xdmf"));
+  // Particles get explicit vertex cells: without connectivity ParaView's XDMF reader shows none.
+  CHECK(slurp(whole / "triaxial.xdmf").find("triaxial.h5:/snapshots/0000/particles/vertex") != std::string::npos);
+  CHECK(H5File::open_read((whole / "triaxial.h5").string()).shape("/snapshots/0000/particles/vertex")[0] ==
+        rec.snapshots[0].particle_position.size());
 
   // Interrupted twice (in consolidation and in the release stage), then resumed to the end.
   const auto parts = fresh_dir("ball-parts");
