@@ -7,23 +7,16 @@
 #include <sstream>
 
 #include "meshes/error.hpp"
+#include "meshes/validate_value.hpp"
 
 namespace flexmem::fem {
 
 void validate(const ExplicitMembraneParams& p) {
   validate(p.material);
-  auto require = [](bool ok, const char* name, double value, const char* range) {
-    if (!ok) {
-      std::ostringstream msg;
-      msg << name << " = " << value << " is invalid: it must be " << range;
-      throw Error(msg.str());
-    }
-  };
-  require(std::isfinite(p.density) && p.density > 0.0, "membrane density", p.density, "a finite number > 0 kg/m^3");
-  require(std::isfinite(p.mass_scaling) && p.mass_scaling >= 1.0, "membrane mass_scaling", p.mass_scaling, ">= 1");
-  require(std::isfinite(p.damping_rate) && p.damping_rate >= 0.0, "membrane damping_rate", p.damping_rate,
-          "a finite number >= 0 1/s");
-  require(p.local_damping >= 0.0 && p.local_damping < 1.0, "membrane local_damping", p.local_damping, "in [0, 1)");
+  require_positive("FEM membrane", "density", p.density, "kg/m^3");
+  if (!std::isfinite(p.mass_scaling) || !(p.mass_scaling >= 1.0)) reject("FEM membrane", "mass_scaling", p.mass_scaling, "", "finite and >= 1");
+  require_non_negative("FEM membrane", "damping_rate", p.damping_rate, "1/s");
+  require_ratio("FEM membrane", "local_damping", p.local_damping);
 }
 
 ExplicitMembrane::ExplicitMembrane(const meshes::SurfaceMesh& mesh, const ExplicitMembraneParams& params)

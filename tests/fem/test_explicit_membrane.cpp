@@ -40,7 +40,11 @@ TEST_CASE("explicit membrane: damped relaxation of a strip in tension reaches F 
   const double L = 0.02, W = 0.01, F = 0.002;  // N: strain F / (E W t) = 5.3e-4
   const int nx = 10, ny = 5;
   const auto mesh = rectangle(L, W, nx, ny);
-  ExplicitMembrane membrane(mesh, latex(6000.0));
+  // Either damping must leave the static answer alone: viscous (mass-proportional) or Cundall local.
+  const bool local = GENERATE(false, true);
+  ExplicitMembraneParams params = latex(local ? 0.0 : 6000.0);
+  if (local) params.local_damping = 0.3;
+  ExplicitMembrane membrane(mesh, params);
   const Vector3d still = Vector3d::Zero();
   for (int j = 0; j <= ny; ++j) {
     for (int i = 0; i <= nx; ++i) {
@@ -131,4 +135,7 @@ TEST_CASE("explicit membrane: invalid parameters name the key", "[fem][explicit]
   p = latex(0.0);
   p.material.poisson_ratio = 0.6;
   CHECK_THROWS_WITH(ExplicitMembrane(mesh, p), Catch::Contains("poisson"));
+  p = latex(0.0);
+  p.local_damping = 1.0;
+  CHECK_THROWS_WITH(ExplicitMembrane(mesh, p), Catch::Contains("local_damping = 1") && Catch::Contains("[0, 1)"));
 }
