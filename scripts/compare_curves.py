@@ -48,19 +48,19 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("dirs", nargs="+", help="flexmem compare output folders (one per seed)")
     args = p.parse_args()
-    header = f"{'':34s} {'q rms':>8s} {'q max':>8s} {'ev rms':>8s} {'ev max':>8s}   (kPa, kPa, %, %)"
+    header = f"{'':46s} {'q rms':>8s} {'q max':>8s} {'ev rms':>8s} {'ev max':>8s}   (kPa, kPa, %, %)"
     print(header)
     for d in args.dirs:
         names = boundaries(d)
         curves = {b: shear_curve(os.path.join(d, b)) for b in names}
         for a, b in itertools.combinations(names, 2):
             (qr, qm, vr, vm), top = difference(curves[a], curves[b])
-            print(f"{os.path.basename(os.path.normpath(d)) + ': ' + a + ' vs ' + b:34s} {qr:8.2f} {qm:8.2f} {vr:8.3f} {vm:8.3f}")
+            print(f"{os.path.basename(os.path.normpath(d)) + ': ' + a + ' vs ' + b:46s} {qr:8.2f} {qm:8.2f} {vr:8.3f} {vm:8.3f}")
     for d1, d2 in itertools.combinations(args.dirs, 2):
         for b in sorted(set(boundaries(d1)) & set(boundaries(d2)), key=["rigid", "ball", "fem"].index):
             (qr, qm, vr, vm), top = difference(shear_curve(os.path.join(d1, b)), shear_curve(os.path.join(d2, b)))
-            label = f"seeds ({os.path.basename(os.path.normpath(d1))} vs {os.path.basename(os.path.normpath(d2))}) {b}"
-            print(f"{label[-34:]:34s} {qr:8.2f} {qm:8.2f} {vr:8.3f} {vm:8.3f}")
+            label = f"{b}: {os.path.basename(os.path.normpath(d1))} vs {os.path.basename(os.path.normpath(d2))}"
+            print(f"{label:46s} {qr:8.2f} {qm:8.2f} {vr:8.3f} {vm:8.3f}")
 
 
 if __name__ == "__main__":
