@@ -64,6 +64,14 @@ TriaxialOptions quiet(const std::filesystem::path& dir, std::int64_t stop = -1) 
   return o;
 }
 
+TriaxialRecord read_run(const std::filesystem::path& dir) { return read_record(H5File::open_read((dir / "triaxial.h5").string()), ""); }
+
+const HistoryRow* first_shear_row(const TriaxialRecord& rec) {
+  for (const HistoryRow& r : rec.history)
+    if (r.stage == TriaxialStage::shear) return &r;
+  return nullptr;
+}
+
 }  // namespace
 
 TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all walls", "[triaxial_run]") {
@@ -71,7 +79,7 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   const auto dir = fresh_dir("rigid");
   const TriaxialSummary s = run_triaxial(c, quiet(dir));
   REQUIRE(s.finished);
-  const TriaxialRecord rec = read_record(H5File::open_read((dir / "triaxial.h5").string()), "");
+  const TriaxialRecord rec = read_run(dir);
   const HistoryRow* last = nullptr;
   for (const HistoryRow& r : rec.history)
     if (r.stage == TriaxialStage::consolidate) last = &r;
@@ -96,12 +104,10 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   REQUIRE(a.finished);
   CHECK(a.membrane_balls > 300);
 
-  const TriaxialRecord rec = read_record(H5File::open_read((whole / "triaxial.h5").string()), "");
+  const TriaxialRecord rec = read_run(whole);
   // Start of shearing: isotropic (release servo) and the membrane's contact forces balance the
   // applied pressure (membrane in equilibrium; 25 %: the lateral area is the mean cylinder's).
-  const HistoryRow* start = nullptr;
-  for (const HistoryRow& r : rec.history)
-    if (r.stage == TriaxialStage::shear && !start) start = &r;
+  const HistoryRow* start = first_shear_row(rec);
   REQUIRE(start != nullptr);
   CHECK(start->axial_strain == 0.0);
   CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
@@ -122,7 +128,7 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   REQUIRE(b.finished);
   CHECK(b.steps == a.steps);
   CHECK(slurp(parts / "history.csv") == slurp(whole / "history.csv"));
-  const TriaxialRecord rb = read_record(H5File::open_read((parts / "triaxial.h5").string()), "");
+  const TriaxialRecord rb = read_run(parts);
   REQUIRE(rb.snapshots.size() == rec.snapshots.size());
   CHECK(rb.snapshots.back().particle_position == rec.snapshots.back().particle_position);
   CHECK(rb.snapshots.back().membrane_position == rec.snapshots.back().membrane_position);
@@ -133,10 +139,8 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
   const auto whole = fresh_dir("fem-whole");
   const TriaxialSummary a = run_triaxial(c, quiet(whole));
   REQUIRE(a.finished);
-  const TriaxialRecord rec = read_record(H5File::open_read((whole / "triaxial.h5").string()), "");
-  const HistoryRow* start = nullptr;
-  for (const HistoryRow& r : rec.history)
-    if (r.stage == TriaxialStage::shear && !start) start = &r;
+  const TriaxialRecord rec = read_run(whole);
+  const HistoryRow* start = first_shear_row(rec);
   REQUIRE(start != nullptr);
   // Equilibrium at the start of shearing, as for the ball membrane: platens at sigma_3 and the
   // contact reactions on the membrane balance the applied pressure.
@@ -161,7 +165,7 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
   REQUIRE(b.finished);
   CHECK(b.steps == a.steps);
   CHECK(slurp(parts / "history.csv") == slurp(whole / "history.csv"));
-  const TriaxialRecord rb = read_record(H5File::open_read((parts / "triaxial.h5").string()), "");
+  const TriaxialRecord rb = read_run(parts);
   REQUIRE(rb.snapshots.size() == rec.snapshots.size());
   CHECK(rb.snapshots.back().membrane_position == rec.snapshots.back().membrane_position);
 }
@@ -182,8 +186,8 @@ TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equ
 
   const auto branch = fresh_dir("branch-rigid");
   REQUIRE(continue_consolidated(consolidated, c, quiet(branch)).finished);
-  const TriaxialRecord ra = read_record(H5File::open_read((whole / "triaxial.h5").string()), "");
-  const TriaxialRecord rb = read_record(H5File::open_read((branch / "triaxial.h5").string()), "");
+  const TriaxialRecord ra = read_run(whole);
+  const TriaxialRecord rb = read_run(branch);
   REQUIRE(ra.history.size() == rb.history.size());
   CHECK(ra.history.back().q == rb.history.back().q);
   CHECK(ra.history.back().volume_divergence == rb.history.back().volume_divergence);
