@@ -127,8 +127,8 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
     if (scratch_.empty() && history_[i].empty()) continue;
     const auto contacts = sphere_triangle_contacts(p.position[i], p.radius[i], params_.surface_offset, nodes,
                                                    triangles_, topology_, scratch_);
-    std::vector<History> next;
-    next.reserve(contacts.size());
+    std::vector<History>& next = next_history_;  // reused: no allocation per particle and step
+    next.clear();
     for (const SphereTriangleContact& c : contacts) {
       const auto& tri = triangles_[c.triangle];
       Eigen::Vector3d surface_velocity = Eigen::Vector3d::Zero();
@@ -174,7 +174,7 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
       ++stats_.contacts;
       stats_.normal_force_sum += f.normal_force;
     }
-    history_[i] = std::move(next);
+    history_[i].swap(next);
   }
   return stats_.contacts;
 }

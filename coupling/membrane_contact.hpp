@@ -70,6 +70,7 @@ class MembraneContacts {
     Eigen::Vector3d point, shear;
   };
   std::vector<std::vector<History>> history_;
+  std::vector<History> next_history_;  // scratch of apply()
   Stats stats_;
   void update_near_lists(const dem::Particles& p, const std::vector<Eigen::Vector3d>& nodes);
   std::vector<std::vector<int>> near_;      // per particle: triangles it may touch (ascending)
