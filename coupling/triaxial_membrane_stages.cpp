@@ -29,10 +29,14 @@ void TriaxialRun::add_membrane_material() {
   touch.friction = mp.contact_friction;
   touch.normal_damping_ratio = touch.shear_damping_ratio = mp.contact_damping_ratio;
   sys_->set_contact(st_.mat_membrane, st_.mat_specimen, touch);
-  dem::LinearContactParams self;  // non-bonded membrane balls (wrinkles): as soft as the bonds
-  self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
-  self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
-  sys_->set_contact(st_.mat_membrane, st_.mat_membrane, self);
+  if (mp.poisson <= 1.0 / 3.0) {
+    dem::LinearContactParams self;  // non-bonded membrane balls (wrinkles): as soft as the bonds
+    self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    sys_->set_contact(st_.mat_membrane, st_.mat_membrane, self);
+  } else {
+    sys_->set_no_contact(st_.mat_membrane, st_.mat_membrane);  // no ball lattice above 1/3 (Eq. 25): never used
+  }
   sys_->set_no_contact(st_.mat_membrane, st_.mat_platen);  // §5.1: membrane-platen contacts off
   sys_->set_no_contact(st_.mat_membrane, st_.mat_cylinder);
 }

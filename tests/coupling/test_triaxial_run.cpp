@@ -217,4 +217,10 @@ TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
     CHECK_THAT(e.what(), Catch::Contains("run.timestep") && Catch::Contains("stable limit"));
   }
   CHECK_THROWS_AS(resume_triaxial(fresh_dir("nothing"), quiet(fresh_dir("nothing"))), flexmem::Error);
+  // nu above the ball lattice's 1/3 is fine for the rigid wall and the FEM membrane: the run starts.
+  for (const char* boundary : {"rigid", "fem"}) {
+    c = tiny_case(boundary);
+    c.membrane.poisson = 0.45;
+    CHECK_FALSE(run_triaxial(c, quiet(fresh_dir(std::string("nu-") + boundary), 50)).finished);
+  }
 }
