@@ -78,8 +78,9 @@ void add_triaxial_command(CLI::App& app) {
   auto o = std::make_shared<TriaxialCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "triaxial",
-      "Drained DEM triaxial test with a bonded-ball membrane or a rigid wall (paper §5-§8); with no CASE.toml the\n"
-      "built-in default case (T1, ball membrane, small specimen). Keys: cases/README.md.");
+      "Drained DEM triaxial test with a bonded-ball membrane, an FEM membrane or a rigid wall (paper §5-§8); with no\n"
+      "CASE.toml the"
+      " built-in default case (T1, ball membrane, small specimen). Keys: cases/README.md.");
   cmd->add_option("case", o->case_file, "TOML case file (cases/*.toml)")->check(CLI::ExistingFile);
   cmd->add_option("--out,-o", o->out, "output folder (history.csv, triaxial.h5, triaxial.xdmf, checkpoint.h5, PNGs)")
       ->capture_default_str();

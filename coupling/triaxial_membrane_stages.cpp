@@ -23,12 +23,8 @@ void TriaxialRun::add_membrane_material() {
   membrane.density = mp.density;
   membrane.local_damping = mp.local_damping;
   st_.mat_membrane = sys_->add_material(membrane);
-  dem::LinearContactParams touch;
-  touch.normal_stiffness = mp.contact_normal_stiffness;
-  touch.shear_stiffness = mp.contact_shear_stiffness;
-  touch.friction = mp.contact_friction;
-  touch.normal_damping_ratio = touch.shear_damping_ratio = mp.contact_damping_ratio;
-  sys_->set_contact(st_.mat_membrane, st_.mat_specimen, touch);
+  sys_->set_contact(st_.mat_membrane, st_.mat_specimen,
+                    linear_law(mp.contact_normal_stiffness, mp.contact_shear_stiffness, mp.contact_friction, mp.contact_damping_ratio));
   if (mp.poisson <= 1.0 / 3.0) {
     dem::LinearContactParams self;  // non-bonded membrane balls (wrinkles): as soft as the bonds
     self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
@@ -75,12 +71,9 @@ fem::ExplicitMembraneParams TriaxialRun::fem_params(double mass_scaling) const {
 MembraneContactParams TriaxialRun::fem_contact_params() const {
   const MembraneParameters& mp = case_.membrane;
   MembraneContactParams c;
-  c.law.normal_stiffness = mp.contact_normal_stiffness;
-  c.law.shear_stiffness = mp.contact_shear_stiffness;
-  c.law.friction = mp.contact_friction;
-  c.law.normal_damping_ratio = c.law.shear_damping_ratio = mp.contact_damping_ratio;
-  c.surface_offset = 0.5 * mp.thickness;
-  c.skin = 0.25 * case_.specimen.radius_min;
+  c.law = linear_law(mp.contact_normal_stiffness, mp.contact_shear_stiffness, mp.contact_friction, mp.contact_damping_ratio);
+  c.surface_offset = 0.5 * mp.thickness;       // m
+  c.skin = 0.25 * case_.specimen.radius_min;  // m: lists rebuilt every few hundred steps at 0.05 m/s
   return c;
 }
 
@@ -292,8 +285,7 @@ bool TriaxialRun::settle() {
 void TriaxialRun::follow_platens() {
   const double mid = 0.5 * (bottom_z() + top_z());
   const Vec3 vb = sys_->plane_wall(st_.bottom).velocity, vt = sys_->plane_wall(st_.top).velocity;
-  const std::vector<Vec3> x = membrane_positions();
-  for (int k : st_.band) move_band_node(k, x[k].z() < mid ? vb : vt);
+  for (int k : st_.band) move_band_node(k, membrane_node(k).z() < mid ? vb : vt);
 }
 
 // A clamped node: fixed radially, moving with its platen.
@@ -315,10 +307,9 @@ void TriaxialRun::capture_by_platens() {
   const double zb = bottom_z(), zt = top_z();
   std::vector<char> clamped(st_.membrane_count, 0);
   for (int k : st_.band) clamped[k] = 1;
-  const std::vector<Vec3> x = membrane_positions();
   for (int k = 0; k < st_.membrane_count; ++k) {
     if (clamped[k]) continue;
-    const double z = x[k].z();
+    const double z = membrane_node(k).z();
     if (z > zb && z < zt) continue;
     move_band_node(k, sys_->plane_wall(z <= zb ? st_.bottom : st_.top).velocity);
     st_.band.push_back(k);
@@ -349,6 +340,10 @@ std::vector<Vec3> TriaxialRun::membrane_positions() const {
   if (fem_) return fem_->positions();
   const auto& x = sys_->particles().position;
   return {x.begin() + st_.membrane_first, x.begin() + st_.membrane_first + st_.membrane_count};
+}
+
+Vec3 TriaxialRun::membrane_node(int k) const {
+  return fem_ ? fem_->positions()[k] : sys_->particles().position[st_.membrane_first + k];
 }
 
 // Eq. 27 follower load, recomputed from the current positions every pressure_interval steps.

@@ -146,8 +146,7 @@ void TriaxialRun::begin_shear() {
   sys_->plane_wall(st_.top).velocity = Vec3(0, 0, -v);
   if (membrane_on()) {
     const double mid = 0.5 * (bottom_z() + top_z());
-    const std::vector<Vec3> x = membrane_positions();
-    for (int k : st_.band) move_band_node(k, Vec3(0, 0, x[k].z() < mid ? v : -v));
+    for (int k : st_.band) move_band_node(k, Vec3(0, 0, membrane_node(k).z() < mid ? v : -v));
     // No second mass raise here: a paper-size T1 whose membrane mass was raised x2.8 at this point blew
     // up twice while shearing (4-6 % strain); the default case without it did not.
   } else {

@@ -36,6 +36,16 @@ inline std::string fmt(const char* format, double a) {
   return buf;
 }
 
+// The linear contact law of the case file's sections (specimen, walls, membrane).
+inline dem::LinearContactParams linear_law(double normal_stiffness, double shear_stiffness, double friction, double damping_ratio) {
+  dem::LinearContactParams p;
+  p.normal_stiffness = normal_stiffness;   // N/m
+  p.shear_stiffness = shear_stiffness;     // N/m
+  p.friction = friction;
+  p.normal_damping_ratio = p.shear_damping_ratio = damping_ratio;
+  return p;
+}
+
 inline double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace triaxial_detail
 
@@ -142,6 +152,7 @@ class TriaxialRun {
 
   void release_membrane();
   std::vector<Vec3> membrane_positions() const;
+  Vec3 membrane_node(int k) const;  // one node, without copying the membrane (per-step band updates)
 
   // Eq. 27 follower load, recomputed from the current positions every pressure_interval steps.
   void update_pressure(std::int64_t stage_step);

@@ -70,21 +70,13 @@ void TriaxialRun::start_fresh() {
 }
 
 dem::LinearContactParams TriaxialRun::specimen_contact(double friction) const {
-  dem::LinearContactParams p;
-  p.normal_stiffness = case_.specimen.normal_stiffness;
-  p.shear_stiffness = case_.specimen.shear_stiffness;
-  p.friction = friction;
-  p.normal_damping_ratio = p.shear_damping_ratio = case_.specimen.damping_ratio;
-  return p;
+  const SpecimenParameters& s = case_.specimen;
+  return linear_law(s.normal_stiffness, s.shear_stiffness, friction, s.damping_ratio);
 }
 
 dem::LinearContactParams TriaxialRun::wall_contact(double friction) const {
-  dem::LinearContactParams p;
-  p.normal_stiffness = case_.walls.normal_stiffness;
-  p.shear_stiffness = case_.walls.shear_stiffness;
-  p.friction = friction;
-  p.normal_damping_ratio = p.shear_damping_ratio = case_.walls.damping_ratio;
-  return p;
+  const WallParameters& w = case_.walls;
+  return linear_law(w.normal_stiffness, w.shear_stiffness, friction, w.damping_ratio);
 }
 
 bool TriaxialRun::generate() {

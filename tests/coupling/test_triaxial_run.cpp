@@ -72,6 +72,18 @@ const HistoryRow* first_shear_row(const TriaxialRecord& rec) {
   return nullptr;
 }
 
+// A run continued from its checkpoints ends where the uninterrupted one did, bitwise.
+void check_resumed_run(const std::filesystem::path& parts, const std::filesystem::path& whole, const TriaxialSummary& whole_summary) {
+  const TriaxialSummary b = resume_triaxial(parts, quiet(parts));
+  REQUIRE(b.finished);
+  CHECK(b.steps == whole_summary.steps);
+  CHECK(slurp(parts / "history.csv") == slurp(whole / "history.csv"));
+  const TriaxialRecord ra = read_run(whole), rb = read_run(parts);
+  REQUIRE(rb.snapshots.size() == ra.snapshots.size());
+  CHECK(rb.snapshots.back().particle_position == ra.snapshots.back().particle_position);
+  CHECK(rb.snapshots.back().membrane_position == ra.snapshots.back().membrane_position);
+}
+
 }  // namespace
 
 TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all walls", "[triaxial_run]") {
@@ -124,14 +136,7 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   const auto parts = fresh_dir("ball-parts");
   CHECK_FALSE(run_triaxial(c, quiet(parts, 4000)).finished);
   CHECK_FALSE(resume_triaxial(parts, quiet(parts, a.steps - 4000 - 3000)).finished);
-  const TriaxialSummary b = resume_triaxial(parts, quiet(parts));
-  REQUIRE(b.finished);
-  CHECK(b.steps == a.steps);
-  CHECK(slurp(parts / "history.csv") == slurp(whole / "history.csv"));
-  const TriaxialRecord rb = read_run(parts);
-  REQUIRE(rb.snapshots.size() == rec.snapshots.size());
-  CHECK(rb.snapshots.back().particle_position == rec.snapshots.back().particle_position);
-  CHECK(rb.snapshots.back().membrane_position == rec.snapshots.back().membrane_position);
+  check_resumed_run(parts, whole, a);
 }
 
 TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
@@ -161,13 +166,7 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
   const auto parts = fresh_dir("fem-parts");
   CHECK_FALSE(run_triaxial(c, quiet(parts, a.steps - 2500)).finished);
   CHECK_FALSE(resume_triaxial(parts, quiet(parts, 1500)).finished);
-  const TriaxialSummary b = resume_triaxial(parts, quiet(parts));
-  REQUIRE(b.finished);
-  CHECK(b.steps == a.steps);
-  CHECK(slurp(parts / "history.csv") == slurp(whole / "history.csv"));
-  const TriaxialRecord rb = read_run(parts);
-  REQUIRE(rb.snapshots.size() == rec.snapshots.size());
-  CHECK(rb.snapshots.back().membrane_position == rec.snapshots.back().membrane_position);
+  check_resumed_run(parts, whole, a);
 }
 
 TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equals a whole run", "[triaxial_run]") {
