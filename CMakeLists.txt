@@ -27,11 +27,18 @@ if(FLEXMEM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# One library per layer; dependencies point one way: apps -> coupling -> {dem, fem} -> meshes.
+# One library per folder; dependencies point one way (docs/architecture.md):
+#   apps -> {triaxial, verification, bench} -> {coupling, io} -> {dem, fem} -> {meshes, linalg} -> core
+add_subdirectory(core)
 add_subdirectory(meshes)
+add_subdirectory(linalg)
 add_subdirectory(dem)
 add_subdirectory(fem)
 add_subdirectory(coupling)
+add_subdirectory(io)
+add_subdirectory(triaxial)
+add_subdirectory(verification)
+add_subdirectory(bench)
 add_subdirectory(apps)
 if(FLEXMEM_TESTS)
   enable_testing()

@@ -1,4 +1,4 @@
-// `flexmem bench lattice|settle`: run a peer benchmark workload (../shared/bench/PEERS.md)
+// `flexmem bench lattice|settle`: run a peer benchmark workload (bench/PEERS.md)
 // and print particle-steps per second and the end-of-run check (pair contacts, kinetic energy).
 #include <sys/resource.h>
 
@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "apps/commands.hpp"
-#include "coupling/bench_workloads.hpp"
+#include "bench/workloads.hpp"
 
 namespace flexmem::apps {
 namespace {
@@ -21,12 +21,12 @@ struct BenchOptions {
 };
 
 void run_bench(const BenchOptions& o) {
-  const coupling::BenchWorkload w = coupling::parse_bench_workload(o.workload);
+  const bench::BenchWorkload w = bench::parse_bench_workload(o.workload);
   const std::string path =
-      o.data.empty() ? std::string(w == coupling::BenchWorkload::lattice ? "data/w1.data" : "data/w2.data") : o.data;
-  const int steps = o.steps > 0 ? o.steps : coupling::default_bench_steps(w);
-  const coupling::ParticleData data = coupling::read_particle_data(path);
-  dem::DemSystem sys = coupling::make_bench_system(w, data, o.threads);
+      o.data.empty() ? std::string(w == bench::BenchWorkload::lattice ? "data/w1.data" : "data/w2.data") : o.data;
+  const int steps = o.steps > 0 ? o.steps : bench::default_bench_steps(w);
+  const io::ParticleData data = io::read_particle_data(path);
+  dem::DemSystem sys = bench::make_bench_system(w, data, o.threads);
   const int n = sys.particles().size();
   sys.compute_forces();
   std::printf("step 0: particles %d pair_contacts %d wall_contacts %d kinetic_energy %.6e J\n", n,
@@ -38,7 +38,7 @@ void run_bench(const BenchOptions& o) {
   };
   const double c0 = cpu_now();
   const auto t0 = std::chrono::steady_clock::now();
-  sys.run(steps, coupling::bench_time_step);
+  sys.run(steps, bench::bench_time_step);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = cpu_now() - c0;
   const dem::EnergyBook e = sys.energy();

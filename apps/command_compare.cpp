@@ -5,10 +5,10 @@
 #include <string>
 
 #include "apps/commands.hpp"
-#include "coupling/plot_script.hpp"
-#include "coupling/triaxial_case.hpp"
-#include "coupling/triaxial_compare.hpp"
-#include "meshes/error.hpp"
+#include "io/plot_script.hpp"
+#include "triaxial/case.hpp"
+#include "triaxial/compare.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::apps {
 namespace {
@@ -30,14 +30,14 @@ std::vector<std::string> split_list(const std::string& text) {
 }
 
 void run(const CompareCommandOptions& o) {
-  coupling::TriaxialCase c = o.case_file.empty() ? coupling::default_triaxial_case() : coupling::read_triaxial_case(o.case_file);
-  if (o.quick) c = coupling::quick_variant(c);
+  triaxial::TriaxialCase c = o.case_file.empty() ? triaxial::default_triaxial_case() : triaxial::read_triaxial_case(o.case_file);
+  if (o.quick) c = triaxial::quick_variant(c);
   if (o.threads >= 0) c.run.threads = o.threads;
-  coupling::CompareOptions options;
+  triaxial::CompareOptions options;
   options.out_dir = o.out;
   options.boundaries = split_list(o.boundaries);
   options.quiet = o.quiet;
-  const auto rows = coupling::run_comparison(c, options);
+  const auto rows = triaxial::run_comparison(c, options);
   std::printf("comparison on one consolidated specimen: %s/compare.csv\n", o.out.c_str());
   std::printf("  %-6s %10s %8s %10s %10s %10s %8s\n", "", "peak q", "at eps_a", "q final", "eps_v fin", "barrel", "a@peak");
   for (const auto& r : rows) {
@@ -52,7 +52,7 @@ void run(const CompareCommandOptions& o) {
   args.push_back("--out");
   args.push_back(o.out);
   try {
-    coupling::run_plot_script("plot_triaxial.py", args);
+    io::run_plot_script("plot_triaxial.py", args);
     std::printf("figures: overlay PNGs written to %s\n", o.out.c_str());
   } catch (const Error& e) {
     std::printf("figures: %s\n", e.what());

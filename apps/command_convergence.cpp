@@ -3,13 +3,13 @@
 #include <memory>
 
 #include "apps/commands.hpp"
-#include "coupling/convergence_study.hpp"
+#include "verification/convergence_study.hpp"
 
 namespace flexmem::apps {
 namespace {
 
 struct ConvergenceOptions {
-  coupling::ConvergenceStudy study;
+  verification::ConvergenceStudy study;
   std::vector<double> ratios;
   std::vector<std::string> models = {"ball", "fem"}, loads = {"tension"};
   std::string bond_length = "lattice", end_bonds = "full", restraint = "auto";
@@ -21,23 +21,23 @@ void run(ConvergenceOptions o) {
   if (!o.ratios.empty()) {
     o.study.ratios = o.ratios;
   } else if (o.quick) {
-    o.study.ratios = coupling::quick_ratios();
+    o.study.ratios = verification::quick_ratios();
   }
   o.study.models.clear();
-  for (const auto& m : o.models) o.study.models.push_back(coupling::parse_membrane_model(m));
+  for (const auto& m : o.models) o.study.models.push_back(verification::parse_membrane_model(m));
   o.study.loads.clear();
-  for (const auto& l : o.loads) o.study.loads.push_back(coupling::parse_verification_load(l));
-  o.study.base.bond_length = coupling::parse_bond_length(o.bond_length);
+  for (const auto& l : o.loads) o.study.loads.push_back(verification::parse_verification_load(l));
+  o.study.base.bond_length = verification::parse_bond_length(o.bond_length);
   o.study.base.end_bond_factor = o.end_bonds == "full" ? 1.0 : 0.5;
-  o.study.base.restraint = coupling::parse_restraint(o.restraint);
+  o.study.base.restraint = verification::parse_restraint(o.restraint);
   o.study.plot = !o.no_plot;
   std::printf("%8s %9s %8s %6s %-17s %13s %11s %11s %8s\n", "ratio", "actual", "nodes", "model", "load", "numeric",
               "rel_error", "rel_nominal", "seconds");
   double total = 0.0;
-  coupling::run_convergence_study(o.study, o.out, [&total](const coupling::ConvergenceRow& r) {
+  verification::run_convergence_study(o.study, o.out, [&total](const verification::ConvergenceRow& r) {
     total += r.result.seconds;
     std::printf("%8.4g %9.5g %8d %6s %-17s %13.6e %+11.3e %+11.3e %8.3f\n", r.ratio, r.result.actual_ratio,
-                r.result.nodes, coupling::to_string(r.model).c_str(), coupling::to_string(r.load).c_str(),
+                r.result.nodes, verification::to_string(r.model).c_str(), verification::to_string(r.load).c_str(),
                 r.result.numeric, r.result.rel_error, r.result.rel_error_nominal, r.result.seconds);
     std::fflush(stdout);
   });

@@ -20,7 +20,7 @@ struct StiffnessOptions {
 void run(const StiffnessOptions& o) {
   const double kn = dem::normal_stiffness(o.youngs, o.poisson, o.thickness);
   const double ks = dem::shear_stiffness(o.youngs, o.poisson, o.thickness);
-  // Any bond length: Kn and Ks do not depend on r; 1 mm is the paper's §4.6 ball radius (ERRATA).
+  // Any bond length: Kn and Ks do not depend on r; 1 mm is the paper's §4.6 ball radius (docs/paper_errata.md).
   const Eigen::Matrix3d lattice = dem::lattice_elasticity(kn, ks, o.thickness, 2e-3);
   const Eigen::Matrix3d continuum = dem::plane_stress_elasticity(o.youngs, o.poisson);
   const double deviation = (lattice - continuum).cwiseAbs().maxCoeff() / continuum.cwiseAbs().maxCoeff();

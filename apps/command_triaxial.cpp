@@ -6,10 +6,10 @@
 #include <string>
 
 #include "apps/commands.hpp"
-#include "coupling/plot_script.hpp"
-#include "coupling/triaxial.hpp"
-#include "coupling/triaxial_case.hpp"
-#include "meshes/error.hpp"
+#include "io/plot_script.hpp"
+#include "triaxial/triaxial.hpp"
+#include "triaxial/case.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::apps {
 namespace {
@@ -25,14 +25,14 @@ struct TriaxialCommandOptions {
 
 void make_figures(const std::filesystem::path& dir) {
   try {
-    coupling::run_plot_script("plot_triaxial.py", {dir.string()});
+    io::run_plot_script("plot_triaxial.py", {dir.string()});
     std::printf("figures: PNGs written to %s\n", dir.c_str());
   } catch (const Error& e) {
     std::printf("figures: %s\n", e.what());  // the run's data is complete without them
   }
 }
 
-void print_summary(const coupling::TriaxialSummary& s, const std::filesystem::path& dir) {
+void print_summary(const triaxial::TriaxialSummary& s, const std::filesystem::path& dir) {
   if (!s.finished) {
     // Exit code 1 so scripts notice; everything is kept for --resume.
     throw Error("interrupted in stage " + s.stage + " at step " + std::to_string(s.steps) +
@@ -48,26 +48,26 @@ void print_summary(const coupling::TriaxialSummary& s, const std::filesystem::pa
 }
 
 void run(const TriaxialCommandOptions& o) {
-  coupling::TriaxialOptions options;
+  triaxial::TriaxialOptions options;
   options.quiet = o.quiet;
   options.stop_after_steps = o.stop_after_steps;
   if (!o.resume.empty()) {
     if (!o.case_file.empty() || o.quick) throw Error("--resume continues a run as it was started: give no CASE.toml or --quick with it");
-    const auto summary = coupling::resume_triaxial(o.resume, options);
+    const auto summary = triaxial::resume_triaxial(o.resume, options);
     print_summary(summary, o.resume);
     if (summary.finished && !o.no_plots) make_figures(o.resume);
     return;
   }
-  coupling::TriaxialCase c = o.case_file.empty() ? coupling::default_triaxial_case() : coupling::read_triaxial_case(o.case_file);
-  if (o.quick) c = coupling::quick_variant(c);
+  triaxial::TriaxialCase c = o.case_file.empty() ? triaxial::default_triaxial_case() : triaxial::read_triaxial_case(o.case_file);
+  if (o.quick) c = triaxial::quick_variant(c);
   if (o.threads >= 0) c.run.threads = o.threads;  // results do not depend on it
-  coupling::validate(c);
+  triaxial::validate(c);
   if (o.print_case) {
-    std::fputs(coupling::to_toml(c).c_str(), stdout);
+    std::fputs(triaxial::to_toml(c).c_str(), stdout);
     return;
   }
   options.out_dir = o.out;
-  const auto summary = coupling::run_triaxial(c, options);
+  const auto summary = triaxial::run_triaxial(c, options);
   print_summary(summary, o.out);
   if (summary.finished && !o.no_plots) make_figures(o.out);
 }

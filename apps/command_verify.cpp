@@ -5,29 +5,29 @@
 #include <memory>
 
 #include "apps/commands.hpp"
-#include "coupling/atomic_file.hpp"
-#include "coupling/verification_output.hpp"
+#include "io/atomic_file.hpp"
+#include "verification/output.hpp"
 
 namespace flexmem::apps {
 namespace {
 
 struct VerifyOptions {
-  coupling::VerificationCase c;
+  verification::VerificationCase c;
   std::string load = "tension", model = "ball", bond_length = "lattice", end_bonds = "full", restraint = "auto";
   std::string out;
 };
 
 void run(VerifyOptions o) {
-  o.c.load = coupling::parse_verification_load(o.load);
-  o.c.model = coupling::parse_membrane_model(o.model);
-  o.c.bond_length = coupling::parse_bond_length(o.bond_length);
+  o.c.load = verification::parse_verification_load(o.load);
+  o.c.model = verification::parse_membrane_model(o.model);
+  o.c.bond_length = verification::parse_bond_length(o.bond_length);
   o.c.end_bond_factor = o.end_bonds == "full" ? 1.0 : 0.5;
-  o.c.restraint = coupling::parse_restraint(o.restraint);
-  coupling::validate(o.c);
-  coupling::ensure_writable_directory(o.out);  // fail before the solve, not after
-  const coupling::VerificationResult r = coupling::run_verification(o.c);
-  coupling::write_verification_outputs(o.out, o.c, r);
-  const char* what = o.c.load == coupling::VerificationLoad::tension ? "elongation" : "mid-height radial displacement";
+  o.c.restraint = verification::parse_restraint(o.restraint);
+  verification::validate(o.c);
+  io::ensure_writable_directory(o.out);  // fail before the solve, not after
+  const verification::VerificationResult r = verification::run_verification(o.c);
+  verification::write_verification_outputs(o.out, o.c, r);
+  const char* what = o.c.load == verification::VerificationLoad::tension ? "elongation" : "mid-height radial displacement";
   std::printf("%s, model %s: %d nodes, %d dofs, R/r requested %.4g, actual %.4g\n", o.load.c_str(), o.model.c_str(),
               r.nodes, r.dofs, o.c.cylinder.radius / meshes::requested_ball_radius(o.c.cylinder), r.actual_ratio);
   std::printf("%s: numeric %.10g m\n", what, r.numeric);

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "apps/commands.hpp"
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{

@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::coupling {
 

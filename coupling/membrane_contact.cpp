@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::coupling {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::coupling {
 

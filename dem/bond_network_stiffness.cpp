@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::dem {
 namespace {

@@ -1,6 +1,6 @@
 #include "dem/contact_linear.hpp"
 
-#include "meshes/validate_value.hpp"
+#include "core/validate_value.hpp"
 
 namespace flexmem::dem {
 

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <string>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::dem {
 

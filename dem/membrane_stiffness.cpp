@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "meshes/validate_value.hpp"
+#include "core/validate_value.hpp"
 
 namespace flexmem::dem {
 namespace {
@@ -38,7 +38,7 @@ double shear_stiffness(double E, double nu, double t) {
 
 PlaneElasticity plane_stress_elasticity(double E, double nu) {
   const double f = E / (1.0 - nu * nu);
-  PlaneElasticity C;  // Eq. 22, (2,2) entry corrected per ERRATA
+  PlaneElasticity C;  // Eq. 22, (2,2) entry corrected, docs/paper_errata.md
   C << f, f * nu, 0.0, f * nu, f, 0.0, 0.0, 0.0, f * (1.0 - nu) / 2.0;
   return C;
 }

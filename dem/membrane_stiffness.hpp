@@ -20,7 +20,7 @@ double shear_stiffness(double youngs_modulus, double poisson_ratio, double thick
 // the message points to the FEM model for larger nu.
 void validate_ball_membrane(double youngs_modulus, double poisson_ratio, double thickness);
 
-// Eq. 22 (with the (2,2) entry E/(1-nu^2), see ERRATA): plane-stress C, Pa.
+// Eq. 22 (with the (2,2) entry E/(1-nu^2), see docs/paper_errata.md): plane-stress C, Pa.
 PlaneElasticity plane_stress_elasticity(double youngs_modulus, double poisson_ratio);
 
 // Eq. 16 summed numerically over the six bonds of a hexagonal unit cell of bond length

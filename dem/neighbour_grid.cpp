@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "meshes/validate_value.hpp"
+#include "core/validate_value.hpp"
 
 namespace flexmem::dem {
 

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "meshes/validate_value.hpp"
+#include "core/validate_value.hpp"
 
 namespace flexmem::dem {
 namespace {

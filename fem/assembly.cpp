@@ -3,7 +3,7 @@
 #include "fem/cst.hpp"
 #include "fem/dkt.hpp"
 #include "fem/triangle_frame.hpp"
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::fem {
 namespace {
@@ -20,12 +20,12 @@ TriangleFrame frame_of(const meshes::SurfaceMesh& mesh, const std::array<int, 3>
 
 NodeFrames global_frames(int node_count) { return NodeFrames(node_count, Eigen::Matrix3d::Identity()); }
 
-SparseMatrix assemble_membrane_stiffness(const meshes::SurfaceMesh& mesh, const MembraneMaterial& material,
+linalg::SparseMatrix assemble_membrane_stiffness(const meshes::SurfaceMesh& mesh, const MembraneMaterial& material,
                                          const NodeFrames& frames) {
   validate(material);
   check_frames(mesh, frames);
   const Eigen::Matrix3d C = plane_stress_matrix(material.youngs_modulus, material.poisson_ratio);
-  BlockSparseBuilder builder(meshes::node_adjacency(mesh), membrane_dofs_per_node);
+  linalg::BlockSparseBuilder builder(meshes::node_adjacency(mesh), membrane_dofs_per_node);
   for (const auto& t : mesh.triangles) {
     const TriangleFrame f = frame_of(mesh, t);
     const Eigen::Matrix<double, 6, 6> k = cst_stiffness(f, C, material.thickness);
@@ -39,13 +39,13 @@ SparseMatrix assemble_membrane_stiffness(const meshes::SurfaceMesh& mesh, const 
   return builder.build();
 }
 
-SparseMatrix assemble_shell_stiffness(const meshes::SurfaceMesh& mesh, const MembraneMaterial& material,
+linalg::SparseMatrix assemble_shell_stiffness(const meshes::SurfaceMesh& mesh, const MembraneMaterial& material,
                                       const NodeFrames& frames) {
   validate(material);
   check_frames(mesh, frames);
   const Eigen::Matrix3d C = plane_stress_matrix(material.youngs_modulus, material.poisson_ratio);
   const Eigen::Matrix3d D = bending_rigidity_matrix(material);
-  BlockSparseBuilder builder(meshes::node_adjacency(mesh), shell_dofs_per_node);
+  linalg::BlockSparseBuilder builder(meshes::node_adjacency(mesh), shell_dofs_per_node);
   for (const auto& t : mesh.triangles) {
     const TriangleFrame f = frame_of(mesh, t);
     const Eigen::Matrix<double, 6, 6> km = cst_stiffness(f, C, material.thickness);

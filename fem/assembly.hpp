@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "fem/block_sparse.hpp"
+#include "linalg/block_sparse.hpp"
 #include "fem/membrane_material.hpp"
 #include "meshes/surface_mesh.hpp"
 
@@ -26,10 +26,10 @@ inline constexpr int shell_dofs_per_node = 5;
 // Identity frames (global x, y, z components).
 NodeFrames global_frames(int node_count);
 
-SparseMatrix assemble_membrane_stiffness(const meshes::SurfaceMesh& mesh, const MembraneMaterial& material,
+linalg::SparseMatrix assemble_membrane_stiffness(const meshes::SurfaceMesh& mesh, const MembraneMaterial& material,
                                          const NodeFrames& frames);
 
-SparseMatrix assemble_shell_stiffness(const meshes::SurfaceMesh& mesh, const MembraneMaterial& material,
+linalg::SparseMatrix assemble_shell_stiffness(const meshes::SurfaceMesh& mesh, const MembraneMaterial& material,
                                       const NodeFrames& frames);
 
 // Total membrane strain energy 1/2 u^T K u computed element by element (check quantity), J.

@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "meshes/error.hpp"
-#include "meshes/validate_value.hpp"
+#include "core/error.hpp"
+#include "core/validate_value.hpp"
 
 namespace flexmem::fem {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "meshes/validate_value.hpp"
+#include "core/validate_value.hpp"
 
 namespace flexmem::fem {
 
@@ -17,7 +17,7 @@ void validate(const MembraneMaterial& m) {
 
 Eigen::Matrix3d plane_stress_matrix(double E, double nu) {
   const double f = E / (1.0 - nu * nu);
-  Eigen::Matrix3d C;  // Eq. 22 with the (2,2) entry E/(1-nu^2) (ERRATA)
+  Eigen::Matrix3d C;  // Eq. 22 with the (2,2) entry E/(1-nu^2) (docs/paper_errata.md)
   C << f, f * nu, 0.0, f * nu, f, 0.0, 0.0, 0.0, f * (1.0 - nu) / 2.0;
   return C;
 }

@@ -2,7 +2,7 @@
 
 #include <Eigen/Geometry>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::fem {
 

@@ -1,5 +1,5 @@
-# Base layer: surface mesh type, cylinder generators, gmsh .msh I/O.
-flexmem_layer_library(flexmem_meshes Eigen3::Eigen)
+# Surface mesh type, cylinder generators, gmsh .msh I/O, measured cylinder geometry.
+flexmem_layer_library(flexmem_meshes flexmem_core Eigen3::Eigen)
 target_link_libraries(flexmem_meshes PRIVATE flexmem_gmsh)
 
 # The .geo source is embedded so the binary needs no data files at run time.

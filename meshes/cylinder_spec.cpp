@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "meshes/error.hpp"
-#include "meshes/validate_value.hpp"
+#include "core/error.hpp"
+#include "core/validate_value.hpp"
 
 namespace flexmem::meshes {
 

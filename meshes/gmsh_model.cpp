@@ -6,7 +6,7 @@
 #include <set>
 #include <unordered_map>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::meshes {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::meshes {
 

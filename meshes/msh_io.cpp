@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 #include "meshes/gmsh_model.hpp"
 #include "meshes/gmsh_session.hpp"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <string>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 namespace flexmem::meshes {
 

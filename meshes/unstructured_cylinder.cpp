@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "meshes/cylinder_geo.hpp"
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 #include "meshes/gmsh_model.hpp"
 #include "meshes/gmsh_session.hpp"
 

@@ -1,7 +1,7 @@
 // `flexmem compare`: one consolidated specimen, one row per boundary, continuing where it stopped.
 #include <catch2/catch.hpp>
 
-#include "run_flexmem.hpp"
+#include "tests/support/run_flexmem.hpp"
 
 #include <filesystem>
 #include <fstream>

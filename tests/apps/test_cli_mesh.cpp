@@ -1,7 +1,7 @@
 // The command line: exit codes and messages for `flexmem mesh` and the top level.
 #include <catch2/catch.hpp>
 
-#include "run_flexmem.hpp"
+#include "tests/support/run_flexmem.hpp"
 
 #include <filesystem>
 #include <string>

@@ -1,7 +1,7 @@
 // `flexmem triaxial`: the resolved case, errors naming the key and line, exit codes.
 #include <catch2/catch.hpp>
 
-#include "run_flexmem.hpp"
+#include "tests/support/run_flexmem.hpp"
 
 #include <cstdio>
 #include <filesystem>

@@ -1,7 +1,7 @@
 // CLI contract of `flexmem stiffness`, `verify` and `convergence`: exit codes, messages, outputs.
 #include <catch2/catch.hpp>
 
-#include "run_flexmem.hpp"
+#include "tests/support/run_flexmem.hpp"
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,7 +24,7 @@ std::filesystem::path fresh_dir(const std::string& name) {
 TEST_CASE("flexmem stiffness prints Kn, Ks (Eq. 25) and the lattice check, --json", "[apps][stiffness]") {
   const Run text = run("stiffness --youngs 1.25e6 --poisson 0.2 --thickness 6e-4");
   REQUIRE(text.code == 0);
-  CHECK(text.output.find("541.26") != std::string::npos);  // Table 2 (t = 0.6 mm, see ERRATA)
+  CHECK(text.output.find("541.26") != std::string::npos);  // Table 2 (t = 0.6 mm, see docs/paper_errata.md)
   CHECK(text.output.find("180.42") != std::string::npos);
   const Run json = run("stiffness --youngs 1.25e6 --poisson 0.2 --thickness 3e-4 --json");
   REQUIRE(json.code == 0);

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "coupling/coupled_membrane_system.hpp"
-#include "flat_meshes.hpp"
+#include "tests/support/flat_meshes.hpp"
 
 using namespace flexmem;
 using Eigen::Vector3d;

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "coupling/sphere_triangle_contact.hpp"
-#include "flat_meshes.hpp"
+#include "tests/support/flat_meshes.hpp"
 
 using namespace flexmem::coupling;
 using Eigen::Vector3d;

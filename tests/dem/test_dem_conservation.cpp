@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "dem_engine_fixtures.hpp"
+#include "tests/support/dem_engine_fixtures.hpp"
 
 using namespace flexmem::dem;
 using namespace flexmem::dem::testing;

@@ -6,7 +6,7 @@
 #include <random>
 #include <set>
 
-#include "dem_engine_fixtures.hpp"
+#include "tests/support/dem_engine_fixtures.hpp"
 
 using namespace flexmem::dem;
 using namespace flexmem::dem::testing;

@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "dem_engine_fixtures.hpp"
+#include "tests/support/dem_engine_fixtures.hpp"
 
 using namespace flexmem::dem;
 using namespace flexmem::dem::testing;

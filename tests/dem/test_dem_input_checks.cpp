@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 #include <limits>
 
-#include "dem_engine_fixtures.hpp"
-#include "meshes/error.hpp"
+#include "tests/support/dem_engine_fixtures.hpp"
+#include "core/error.hpp"
 
 using namespace flexmem::dem;
 using namespace flexmem::dem::testing;

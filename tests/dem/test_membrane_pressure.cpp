@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 #include "dem/membrane_pressure.hpp"
 #include "meshes/hex_cylinder.hpp"
 

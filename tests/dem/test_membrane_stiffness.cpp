@@ -8,13 +8,13 @@
 
 #include "dem/bond_network_stiffness.hpp"
 #include "dem/membrane_stiffness.hpp"
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 #include "meshes/hex_cylinder.hpp"
 
 using namespace flexmem;
 
 TEST_CASE("Eq. 25 reproduces the paper's Table 2/3 stiffnesses", "[dem][stiffness]") {
-  // ERRATA: Table 2's 541.266 / 180.422 N/m are Eq. 25 with t = 0.6 mm; t = 0.3 mm gives 270.63 / 90.21.
+  // docs/paper_errata.md: Table 2's 541.266 / 180.422 N/m are Eq. 25 with t = 0.6 mm; t = 0.3 mm gives 270.63 / 90.21.
   CHECK(dem::normal_stiffness(1.25e6, 0.2, 6e-4) == Approx(541.266).epsilon(1e-6));
   CHECK(dem::shear_stiffness(1.25e6, 0.2, 6e-4) == Approx(180.422).epsilon(1e-6));
   CHECK(dem::normal_stiffness(1.25e6, 0.2, 3e-4) == Approx(270.633).epsilon(1e-5));
@@ -29,7 +29,7 @@ TEST_CASE("Numerical lattice sum of Eq. 16 equals plane-stress elasticity for -1
         const double E = 1.25e6, t = 3e-4;
         const Eigen::Matrix3d lattice = dem::lattice_elasticity(dem::normal_stiffness(E, nu, t),
                                                                 dem::shear_stiffness(E, nu, t), t, L, orientation);
-        // Independent: the plane-stress matrix written out here (Eq. 22 with the ERRATA fix).
+        // Independent: the plane-stress matrix written out here (Eq. 22 with its (2,2) entry corrected, docs/paper_errata.md).
         const double f = E / (1 - nu * nu);
         Eigen::Matrix3d C;
         C << f, f * nu, 0, f * nu, f, 0, 0, 0, f * (1 - nu) / 2;

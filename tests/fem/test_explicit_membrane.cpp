@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "fem/explicit_membrane.hpp"
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 using namespace flexmem::fem;
 using Eigen::Vector3d;

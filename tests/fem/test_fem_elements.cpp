@@ -6,9 +6,9 @@
 #include "fem/assembly.hpp"
 #include "fem/cst.hpp"
 #include "fem/dkt.hpp"
-#include "fem/sparse_solver.hpp"
+#include "linalg/sparse_solver.hpp"
 #include "fem/triangle_frame.hpp"
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 
 using namespace flexmem;
 
@@ -99,7 +99,7 @@ TEST_CASE("CST energy on a hexagonal patch equals the continuum energy", "[fem][
       u.emplace_back(eps(0) * x.x() + 0.5 * eps(2) * x.y(), 0.5 * eps(2) * x.x() + eps(1) * x.y(), 0.0);
     CHECK(fem::membrane_strain_energy(m, mat, u) == Approx(0.5 * eps.dot(C * eps) * area * mat.thickness).epsilon(1e-12));
     // The assembled matrix gives the same number.
-    const fem::SparseMatrix K = fem::assemble_membrane_stiffness(m, mat, fem::global_frames(static_cast<int>(m.nodes.size())));
+    const linalg::SparseMatrix K = fem::assemble_membrane_stiffness(m, mat, fem::global_frames(static_cast<int>(m.nodes.size())));
     Eigen::VectorXd q(3 * m.nodes.size());
     for (std::size_t i = 0; i < u.size(); ++i) q.segment<3>(3 * i) = u[i];
     CHECK(0.5 * q.dot(K * q) == Approx(0.5 * eps.dot(C * eps) * area * mat.thickness).epsilon(1e-12));
@@ -116,9 +116,9 @@ TEST_CASE("Membrane patch test: irregular mesh, linear boundary displacement -> 
     frames[i] << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
   }
   const fem::MembraneMaterial mat{1e6, 0.3, 1e-3};
-  const fem::SparseMatrix K = fem::assemble_membrane_stiffness(m, mat, frames);
+  const linalg::SparseMatrix K = fem::assemble_membrane_stiffness(m, mat, frames);
   auto exact = [](const Eigen::Vector3d& x) { return Eigen::Vector3d(1e-3 * x.x() + 2e-4 * x.y(), -3e-4 * x.x() + 5e-4 * x.y(), 0); };
-  std::vector<fem::PrescribedDof> fixed;
+  std::vector<linalg::PrescribedDof> fixed;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d u = frames[i].transpose() * exact(m.nodes[i]);
     const bool edge = on_edge(m.nodes[i], 1.0, 0.8);
@@ -128,7 +128,7 @@ TEST_CASE("Membrane patch test: irregular mesh, linear boundary displacement -> 
       if (edge || normal) fixed.push_back({3 * i + k, normal ? 0.0 : u(k)});
     }
   }
-  const fem::StaticSolution s = fem::solve_static(K, Eigen::VectorXd::Zero(3 * n), fixed);
+  const linalg::StaticSolution s = linalg::solve_static(K, Eigen::VectorXd::Zero(3 * n), fixed);
   double worst = 0.0;
   for (int i = 0; i < n; ++i)
     worst = std::max(worst, (frames[i] * s.displacements.segment<3>(3 * i) - exact(m.nodes[i])).norm());
@@ -148,7 +148,7 @@ TEST_CASE("DKT: rigid modes free, constant-curvature patch test exact on an irre
   fem::NodeFrames frames(n);
   for (auto& f : frames) f << 0, 1, 0, 0, 0, 1, 1, 0, 0;  // columns: normal e_z, e_x, e_y
   const fem::MembraneMaterial mat{1e6, 0.3, 1e-2};
-  const fem::SparseMatrix K = fem::assemble_shell_stiffness(m, mat, frames);
+  const linalg::SparseMatrix K = fem::assemble_shell_stiffness(m, mat, frames);
   // Dofs per node: u_n (= w), u_x, u_y, phi_x, phi_y; Kirchhoff: w,x = -phi_y, w,y = phi_x.
   const double a = 2e-3, b = -1e-3, c = 3e-3;  // w = a x^2 + b x y + c y^2 (+ a rigid tilt)
   auto dofs = [&](const Eigen::Vector3d& x) {
@@ -158,13 +158,13 @@ TEST_CASE("DKT: rigid modes free, constant-curvature patch test exact on an irre
     q << w, 0, 0, wy, -wx;
     return q;
   };
-  std::vector<fem::PrescribedDof> fixed;
+  std::vector<linalg::PrescribedDof> fixed;
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix<double, 5, 1> q = dofs(m.nodes[i]);
     for (int k = 0; k < 5; ++k)
       if (on_edge(m.nodes[i], 1.0, 1.0) || k == 1 || k == 2) fixed.push_back({5 * i + k, q(k)});
   }
-  const fem::StaticSolution s = fem::solve_static(K, Eigen::VectorXd::Zero(5 * n), fixed);
+  const linalg::StaticSolution s = linalg::solve_static(K, Eigen::VectorXd::Zero(5 * n), fixed);
   double worst = 0.0;
   for (int i = 0; i < n; ++i) worst = std::max(worst, (s.displacements.segment<5>(5 * i) - dofs(m.nodes[i])).cwiseAbs().maxCoeff());
   CHECK(worst < 1e-12);
@@ -183,13 +183,13 @@ TEST_CASE("DKT simply supported square plate under uniform load: w_max = 0.00406
   const int n = static_cast<int>(m.nodes.size());
   fem::NodeFrames frames(n);
   for (auto& f : frames) f << 0, 1, 0, 0, 0, 1, 1, 0, 0;
-  const fem::SparseMatrix K = fem::assemble_shell_stiffness(m, {E, nu, t}, frames);
+  const linalg::SparseMatrix K = fem::assemble_shell_stiffness(m, {E, nu, t}, frames);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(5 * n);
   for (const auto& tri : m.triangles) {
     const double area = 0.5 * (m.nodes[tri[1]] - m.nodes[tri[0]]).cross(m.nodes[tri[2]] - m.nodes[tri[0]]).norm();
     for (int v : tri) f(5 * v) += q * area / 3.0;
   }
-  std::vector<fem::PrescribedDof> fixed;
+  std::vector<linalg::PrescribedDof> fixed;
   int centre = -1;
   for (int i = 0; i < n; ++i) {
     fixed.push_back({5 * i + 1, 0.0});
@@ -198,15 +198,15 @@ TEST_CASE("DKT simply supported square plate under uniform load: w_max = 0.00406
     if ((m.nodes[i] - Eigen::Vector3d(0.5, 0.5, 0)).norm() < 1e-9) centre = i;
   }
   REQUIRE(centre >= 0);
-  const fem::StaticSolution s = fem::solve_static(K, f, fixed);
+  const linalg::StaticSolution s = linalg::solve_static(K, f, fixed);
   const double D = E * t * t * t / (12 * (1 - nu * nu));
   CHECK(s.displacements(5 * centre) == Approx(0.00406 * q * std::pow(side, 4) / D).epsilon(0.01));  // Timoshenko
 }
 
 TEST_CASE("CHOLMOD solve: a mechanism is reported, not solved", "[fem][solver]") {
   const meshes::SurfaceMesh m = rectangle(2, 2, 1.0, 1.0, 0.0);
-  const fem::SparseMatrix K = fem::assemble_membrane_stiffness(m, {1e6, 0.3, 1e-3}, fem::global_frames(9));
-  REQUIRE_THROWS_WITH(fem::solve_static(K, Eigen::VectorXd::Ones(27), {}), Catch::Contains("not positive definite"));
+  const linalg::SparseMatrix K = fem::assemble_membrane_stiffness(m, {1e6, 0.3, 1e-3}, fem::global_frames(9));
+  REQUIRE_THROWS_WITH(linalg::solve_static(K, Eigen::VectorXd::Ones(27), {}), Catch::Contains("not positive definite"));
   REQUIRE_THROWS_AS(fem::validate(fem::MembraneMaterial{1e6, 0.51, 1e-3}), Error);
   REQUIRE_NOTHROW(fem::validate(fem::MembraneMaterial{1e6, 0.5, 1e-3}));
 }

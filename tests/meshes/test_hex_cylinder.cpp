@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 #include "meshes/hex_cylinder.hpp"
 #include "meshes/mesh_report.hpp"
 

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <random>
 
-#include "meshes/error.hpp"
+#include "core/error.hpp"
 #include "meshes/hex_cylinder.hpp"
 #include "meshes/mesh_report.hpp"
 #include "meshes/msh_io.hpp"

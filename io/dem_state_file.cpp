@@ -1,0 +1,321 @@
+#include "io/dem_state_file.hpp"
+
+#include <cstdint>
+#include <functional>
+
+#include "core/error.hpp"
+
+namespace flexmem::io {
+namespace {
+
+using dem::Vec3;
+using I64 = std::vector<std::int64_t>;
+using F64 = std::vector<double>;
+
+std::uint64_t u(std::size_t n) { return static_cast<std::uint64_t>(n); }
+
+// Row-major table of `cols` doubles per item.
+template <class T>
+void put_rows(H5File& f, const std::string& path, const std::vector<T>& items, int cols,
+              const std::function<void(const T&, double*)>& row) {
+  F64 data(items.size() * cols);
+  for (std::size_t k = 0; k < items.size(); ++k) row(items[k], data.data() + k * cols);
+  f.write(path, data, {u(items.size()), u(cols)});
+}
+template <class T>
+void put_ints(H5File& f, const std::string& path, const std::vector<T>& items, int cols,
+              const std::function<void(const T&, std::int64_t*)>& row) {
+  I64 data(items.size() * cols);
+  for (std::size_t k = 0; k < items.size(); ++k) row(items[k], data.data() + k * cols);
+  f.write(path, data, {u(items.size()), u(cols)});
+}
+void put_vec3(H5File& f, const std::string& path, const std::vector<Vec3>& v) {
+  put_rows<Vec3>(f, path, v, 3, [](const Vec3& x, double* r) { r[0] = x[0], r[1] = x[1], r[2] = x[2]; });
+}
+
+F64 get_rows(const H5File& f, const std::string& path, std::size_t cols, std::size_t& rows) {
+  if (!f.exists(path)) throw Error(f.path() + ": DEM checkpoint dataset '" + path + "' is missing");
+  F64 d = f.read_doubles(path);
+  if (d.size() % cols != 0)
+    throw Error(f.path() + ": dataset '" + path + "' has " + std::to_string(d.size()) +
+                " values, not a multiple of " + std::to_string(cols));
+  rows = d.size() / cols;
+  return d;
+}
+I64 get_ints(const H5File& f, const std::string& path, std::size_t cols, std::size_t& rows) {
+  if (!f.exists(path)) throw Error(f.path() + ": DEM checkpoint dataset '" + path + "' is missing");
+  I64 d = f.read_int64(path);
+  if (d.size() % cols != 0)
+    throw Error(f.path() + ": dataset '" + path + "' has " + std::to_string(d.size()) +
+                " values, not a multiple of " + std::to_string(cols));
+  rows = d.size() / cols;
+  return d;
+}
+std::vector<Vec3> get_vec3(const H5File& f, const std::string& path, std::size_t expected) {
+  std::size_t rows = 0;
+  const F64 d = get_rows(f, path, 3, rows);
+  if (rows != expected)
+    throw Error(f.path() + ": dataset '" + path + "' has " + std::to_string(rows) + " rows, expected " +
+                std::to_string(expected));
+  std::vector<Vec3> v(rows);
+  for (std::size_t k = 0; k < rows; ++k) v[k] = {d[3 * k], d[3 * k + 1], d[3 * k + 2]};
+  return v;
+}
+
+void servo_row(const dem::Servo& s, double* r) {
+  r[0] = s.target_stress, r[1] = s.relaxation, r[2] = s.max_velocity;
+}
+dem::Servo servo_from(const double* r, std::int64_t enabled) {
+  dem::Servo s;
+  s.enabled = enabled != 0;
+  s.target_stress = r[0], s.relaxation = r[1], s.max_velocity = r[2];
+  return s;
+}
+void load_row(const dem::WallLoad& l, double* r) {
+  r[0] = l.force[0], r[1] = l.force[1], r[2] = l.force[2], r[3] = l.normal_force, r[4] = l.stress,
+  r[5] = l.stiffness, r[6] = l.damping, r[7] = l.contacts;
+}
+dem::WallLoad load_from(const double* r) {
+  dem::WallLoad l;
+  l.force = {r[0], r[1], r[2]};
+  l.normal_force = r[3], l.stress = r[4], l.stiffness = r[5], l.damping = r[6];
+  l.contacts = static_cast<int>(r[7]);
+  return l;
+}
+
+constexpr int energy_fields = 10;
+void energy_row(const dem::EnergyBook& e, double* r) {
+  const double v[energy_fields] = {e.kinetic_translation, e.kinetic_rotation, e.contact_spring, e.bond_spring,
+                                   e.dissipated_viscous,  e.dissipated_friction, e.dissipated_local,
+                                   e.work_gravity,        e.work_external,      e.work_walls};
+  std::copy(v, v + energy_fields, r);
+}
+
+}  // namespace
+
+void write_dem_state(H5File& f, const std::string& g, const dem::DemState& s) {
+  const std::string p = g + "/";
+  const dem::DemConfig& c = s.config;
+  f.write(p + "config/vectors", F64{c.gravity[0], c.gravity[1], c.gravity[2], c.radial_axis_point[0],
+                                    c.radial_axis_point[1], c.radial_axis_point[2], c.radial_axis[0],
+                                    c.radial_axis[1], c.radial_axis[2], c.skin});
+  f.write(p + "config/ints", I64{c.threads, c.track_energy ? 1 : 0});
+  f.write(p + "clock", F64{s.time, s.skin});
+  f.write(p + "counters", I64{s.step, s.forces_current ? 1 : 0, s.contact_table_size});
+  const dem::Particles& q = s.particles;
+  put_vec3(f, p + "particles/position", q.position);
+  put_vec3(f, p + "particles/velocity", q.velocity);
+  put_vec3(f, p + "particles/angular_velocity", q.angular_velocity);
+  put_vec3(f, p + "particles/force", q.force);
+  put_vec3(f, p + "particles/torque", q.torque);
+  put_vec3(f, p + "particles/prescribed_velocity", q.prescribed_velocity);
+  put_vec3(f, p + "particles/prescribed_angular_velocity", q.prescribed_angular_velocity);
+  put_vec3(f, p + "particles/external_force", q.external_force);
+  put_vec3(f, p + "particles/external_torque", q.external_torque);
+  F64 scalars(q.radius.size() * 3);
+  I64 ints(q.radius.size() * 2);
+  for (std::size_t k = 0; k < q.radius.size(); ++k) {
+    scalars[3 * k] = q.radius[k], scalars[3 * k + 1] = q.mass[k], scalars[3 * k + 2] = q.inertia[k];
+    ints[2 * k] = q.material[k], ints[2 * k + 1] = q.fixity[k];
+  }
+  f.write(p + "particles/radius_mass_inertia", scalars, {u(q.radius.size()), 3});
+  f.write(p + "particles/material_fixity", ints, {u(q.radius.size()), 2});
+  put_rows<dem::Material>(f, p + "materials", s.materials, 3, [](const dem::Material& m, double* r) {
+    r[0] = m.density, r[1] = m.density_scale, r[2] = m.local_damping;
+  });
+  put_rows<dem::LinearContactParams>(f, p + "contact_table", s.contact_table, 7,
+                                     [](const dem::LinearContactParams& l, double* r) {
+                                       r[0] = l.normal_stiffness, r[1] = l.shear_stiffness, r[2] = l.friction,
+                                       r[3] = l.normal_damping_ratio, r[4] = l.shear_damping_ratio,
+                                       r[5] = l.normal_damping_rate, r[6] = l.shear_damping_rate;
+                                     });
+  I64 forms(s.contact_table.size() * 2);
+  for (std::size_t k = 0; k < s.contact_table.size(); ++k) {
+    forms[2 * k] = static_cast<std::int64_t>(s.contact_table[k].damping);
+    forms[2 * k + 1] = k < s.contact_table_set.size() ? s.contact_table_set[k] : 0;
+  }
+  f.write(p + "contact_table_form_set", forms, {u(s.contact_table.size()), 2});
+  put_rows<dem::BondParams>(f, p + "bond_params", s.bond_params, 6, [](const dem::BondParams& b, double* r) {
+    r[0] = b.normal_stiffness, r[1] = b.shear_stiffness, r[2] = b.normal_strength, r[3] = b.shear_strength,
+    r[4] = b.normal_damping_ratio, r[5] = b.shear_damping_ratio;
+  });
+  put_ints<dem::Bond>(f, p + "bonds/ids", s.bonds, 4, [](const dem::Bond& b, std::int64_t* r) {
+    r[0] = b.i, r[1] = b.j, r[2] = b.params, r[3] = b.broken ? 1 : 0;
+  });
+  put_rows<dem::Bond>(f, p + "bonds/state", s.bonds, 4, [](const dem::Bond& b, double* r) {
+    r[0] = b.rest_length, r[1] = b.shear[0], r[2] = b.shear[1], r[3] = b.shear[2];
+  });
+  put_rows<dem::PlaneWall>(f, p + "plane_walls/values", s.plane_walls, 13, [](const dem::PlaneWall& w, double* r) {
+    for (int d = 0; d < 3; ++d) r[d] = w.point[d], r[3 + d] = w.normal[d], r[6 + d] = w.velocity[d];
+    r[9] = w.area;
+    servo_row(w.servo, r + 10);
+  });
+  put_ints<dem::PlaneWall>(f, p + "plane_walls/ints", s.plane_walls, 3, [](const dem::PlaneWall& w, std::int64_t* r) {
+    r[0] = w.material, r[1] = w.enabled ? 1 : 0, r[2] = w.servo.enabled ? 1 : 0;
+  });
+  put_rows<dem::CylinderWall>(f, p + "cylinder_walls/values", s.cylinder_walls, 12,
+                              [](const dem::CylinderWall& w, double* r) {
+                                for (int d = 0; d < 3; ++d) r[d] = w.axis_point[d], r[3 + d] = w.axis[d];
+                                r[6] = w.radius, r[7] = w.radial_velocity, r[8] = w.height;
+                                servo_row(w.servo, r + 9);
+                              });
+  put_ints<dem::CylinderWall>(f, p + "cylinder_walls/ints", s.cylinder_walls, 3,
+                              [](const dem::CylinderWall& w, std::int64_t* r) {
+                                r[0] = w.material, r[1] = w.enabled ? 1 : 0, r[2] = w.servo.enabled ? 1 : 0;
+                              });
+  put_rows<dem::WallLoad>(f, p + "plane_walls/loads", s.plane_wall_loads, 8, load_row);
+  put_rows<dem::WallLoad>(f, p + "cylinder_walls/loads", s.cylinder_wall_loads, 8, load_row);
+  put_ints<dem::ContactHistory>(f, p + "contacts/ids", s.contacts, 2, [](const dem::ContactHistory& h, std::int64_t* r) {
+    r[0] = h.i, r[1] = h.j;
+  });
+  put_rows<dem::ContactHistory>(f, p + "contacts/shear", s.contacts, 3, [](const dem::ContactHistory& h, double* r) {
+    r[0] = h.shear[0], r[1] = h.shear[1], r[2] = h.shear[2];
+  });
+  put_ints<dem::WallContactHistory>(f, p + "wall_contacts/ids", s.wall_contacts, 2,
+                                    [](const dem::WallContactHistory& h, std::int64_t* r) { r[0] = h.wall, r[1] = h.particle; });
+  put_rows<dem::WallContactHistory>(f, p + "wall_contacts/shear", s.wall_contacts, 3,
+                                    [](const dem::WallContactHistory& h, double* r) {
+                                      r[0] = h.shear[0], r[1] = h.shear[1], r[2] = h.shear[2];
+                                    });
+  put_vec3(f, p + "neighbour_reference", s.neighbour_reference);
+  F64 e(energy_fields);
+  energy_row(s.energy, e.data());
+  f.write(p + "energy", e);
+}
+
+dem::DemState read_dem_state(const H5File& f, const std::string& g) {
+  const std::string p = g + "/";
+  dem::DemState s;
+  std::size_t rows = 0;
+  const F64 cv = get_rows(f, p + "config/vectors", 10, rows);
+  s.config.gravity = {cv[0], cv[1], cv[2]};
+  s.config.radial_axis_point = {cv[3], cv[4], cv[5]};
+  s.config.radial_axis = {cv[6], cv[7], cv[8]};
+  s.config.skin = cv[9];
+  const I64 ci = get_ints(f, p + "config/ints", 2, rows);
+  s.config.threads = static_cast<int>(ci[0]);
+  s.config.track_energy = ci[1] != 0;
+  const F64 clock = get_rows(f, p + "clock", 2, rows);
+  s.time = clock[0], s.skin = clock[1];
+  const I64 counters = get_ints(f, p + "counters", 3, rows);
+  s.step = counters[0], s.forces_current = counters[1] != 0;
+  s.contact_table_size = static_cast<int>(counters[2]);
+  std::size_t n = 0;
+  const F64 rmi = get_rows(f, p + "particles/radius_mass_inertia", 3, n);
+  const I64 mf = get_ints(f, p + "particles/material_fixity", 2, rows);
+  if (rows != n) throw Error(f.path() + ": particle arrays disagree in length");
+  dem::Particles& q = s.particles;
+  q.position = get_vec3(f, p + "particles/position", n);
+  q.velocity = get_vec3(f, p + "particles/velocity", n);
+  q.angular_velocity = get_vec3(f, p + "particles/angular_velocity", n);
+  q.force = get_vec3(f, p + "particles/force", n);
+  q.torque = get_vec3(f, p + "particles/torque", n);
+  q.prescribed_velocity = get_vec3(f, p + "particles/prescribed_velocity", n);
+  q.prescribed_angular_velocity = get_vec3(f, p + "particles/prescribed_angular_velocity", n);
+  q.external_force = get_vec3(f, p + "particles/external_force", n);
+  q.external_torque = get_vec3(f, p + "particles/external_torque", n);
+  q.radius.resize(n), q.mass.resize(n), q.inertia.resize(n), q.material.resize(n), q.fixity.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    q.radius[k] = rmi[3 * k], q.mass[k] = rmi[3 * k + 1], q.inertia[k] = rmi[3 * k + 2];
+    q.material[k] = static_cast<int>(mf[2 * k]), q.fixity[k] = static_cast<std::uint8_t>(mf[2 * k + 1]);
+  }
+  const F64 mats = get_rows(f, p + "materials", 3, rows);
+  for (std::size_t k = 0; k < rows; ++k) s.materials.push_back({mats[3 * k], mats[3 * k + 1], mats[3 * k + 2]});
+  const F64 table = get_rows(f, p + "contact_table", 7, rows);
+  std::size_t frows = 0;
+  const I64 forms = get_ints(f, p + "contact_table_form_set", 2, frows);
+  if (frows != rows) throw Error(f.path() + ": contact table arrays disagree in length");
+  for (std::size_t k = 0; k < rows; ++k) {
+    dem::LinearContactParams l;
+    const double* r = table.data() + 7 * k;
+    l.normal_stiffness = r[0], l.shear_stiffness = r[1], l.friction = r[2], l.normal_damping_ratio = r[3];
+    l.shear_damping_ratio = r[4], l.normal_damping_rate = r[5], l.shear_damping_rate = r[6];
+    l.damping = static_cast<dem::DampingForm>(forms[2 * k]);
+    s.contact_table.push_back(l);
+    s.contact_table_set.push_back(static_cast<unsigned char>(forms[2 * k + 1]));
+  }
+  const F64 bp = get_rows(f, p + "bond_params", 6, rows);
+  for (std::size_t k = 0; k < rows; ++k) {
+    dem::BondParams b;
+    const double* r = bp.data() + 6 * k;
+    b.normal_stiffness = r[0], b.shear_stiffness = r[1], b.normal_strength = r[2], b.shear_strength = r[3];
+    b.normal_damping_ratio = r[4], b.shear_damping_ratio = r[5];
+    s.bond_params.push_back(b);
+  }
+  const I64 bid = get_ints(f, p + "bonds/ids", 4, rows);
+  std::size_t brows = 0;
+  const F64 bst = get_rows(f, p + "bonds/state", 4, brows);
+  if (brows != rows) throw Error(f.path() + ": bond arrays disagree in length");
+  for (std::size_t k = 0; k < rows; ++k) {
+    dem::Bond b;
+    b.i = static_cast<int>(bid[4 * k]), b.j = static_cast<int>(bid[4 * k + 1]);
+    b.params = static_cast<int>(bid[4 * k + 2]), b.broken = bid[4 * k + 3] != 0;
+    b.rest_length = bst[4 * k], b.shear = {bst[4 * k + 1], bst[4 * k + 2], bst[4 * k + 3]};
+    s.bonds.push_back(b);
+  }
+  const F64 pv = get_rows(f, p + "plane_walls/values", 13, rows);
+  const I64 pi = get_ints(f, p + "plane_walls/ints", 3, brows);
+  for (std::size_t k = 0; k < rows && k < brows; ++k) {
+    dem::PlaneWall w;
+    const double* r = pv.data() + 13 * k;
+    w.point = {r[0], r[1], r[2]}, w.normal = {r[3], r[4], r[5]}, w.velocity = {r[6], r[7], r[8]};
+    w.area = r[9];
+    w.servo = servo_from(r + 10, pi[3 * k + 2]);
+    w.material = static_cast<int>(pi[3 * k]), w.enabled = pi[3 * k + 1] != 0;
+    s.plane_walls.push_back(w);
+  }
+  const F64 cvv = get_rows(f, p + "cylinder_walls/values", 12, rows);
+  const I64 cii = get_ints(f, p + "cylinder_walls/ints", 3, brows);
+  for (std::size_t k = 0; k < rows && k < brows; ++k) {
+    dem::CylinderWall w;
+    const double* r = cvv.data() + 12 * k;
+    w.axis_point = {r[0], r[1], r[2]}, w.axis = {r[3], r[4], r[5]};
+    w.radius = r[6], w.radial_velocity = r[7], w.height = r[8];
+    w.servo = servo_from(r + 9, cii[3 * k + 2]);
+    w.material = static_cast<int>(cii[3 * k]), w.enabled = cii[3 * k + 1] != 0;
+    s.cylinder_walls.push_back(w);
+  }
+  const F64 pl = get_rows(f, p + "plane_walls/loads", 8, rows);
+  for (std::size_t k = 0; k < rows; ++k) s.plane_wall_loads.push_back(load_from(pl.data() + 8 * k));
+  const F64 cl = get_rows(f, p + "cylinder_walls/loads", 8, rows);
+  for (std::size_t k = 0; k < rows; ++k) s.cylinder_wall_loads.push_back(load_from(cl.data() + 8 * k));
+  const I64 hid = get_ints(f, p + "contacts/ids", 2, rows);
+  const F64 hsh = get_rows(f, p + "contacts/shear", 3, brows);
+  if (brows != rows) throw Error(f.path() + ": contact arrays disagree in length");
+  for (std::size_t k = 0; k < rows; ++k)
+    s.contacts.push_back({static_cast<int>(hid[2 * k]), static_cast<int>(hid[2 * k + 1]),
+                          Vec3(hsh[3 * k], hsh[3 * k + 1], hsh[3 * k + 2])});
+  const I64 wid = get_ints(f, p + "wall_contacts/ids", 2, rows);
+  const F64 wsh = get_rows(f, p + "wall_contacts/shear", 3, brows);
+  if (brows != rows) throw Error(f.path() + ": wall contact arrays disagree in length");
+  for (std::size_t k = 0; k < rows; ++k)
+    s.wall_contacts.push_back({static_cast<int>(wid[2 * k]), static_cast<int>(wid[2 * k + 1]),
+                               Vec3(wsh[3 * k], wsh[3 * k + 1], wsh[3 * k + 2])});
+  std::size_t refs = 0;
+  get_rows(f, p + "neighbour_reference", 3, refs);
+  s.neighbour_reference = get_vec3(f, p + "neighbour_reference", refs);
+  const F64 e = get_rows(f, p + "energy", energy_fields, rows);
+  dem::EnergyBook& b = s.energy;
+  b.kinetic_translation = e[0], b.kinetic_rotation = e[1], b.contact_spring = e[2], b.bond_spring = e[3];
+  b.dissipated_viscous = e[4], b.dissipated_friction = e[5], b.dissipated_local = e[6];
+  b.work_gravity = e[7], b.work_external = e[8], b.work_walls = e[9];
+  return s;
+}
+
+void write_dem_checkpoint(const std::filesystem::path& path, const dem::DemState& state) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    H5File f = H5File::create(tmp.string());
+    write_dem_state(f, "dem", state);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+}
+
+dem::DemState read_dem_checkpoint(const std::filesystem::path& path) {
+  const H5File f = H5File::open_read(path.string());
+  return read_dem_state(f, "dem");
+}
+
+}  // namespace flexmem::io

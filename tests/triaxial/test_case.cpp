@@ -1,0 +1,153 @@
+// The triaxial case file: defaults, round trip, errors that name key, value, range and
+// file:line, the paper cases against Tables 1-3, and the README covering every key.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "triaxial/case.hpp"
+#include "dem/membrane_stiffness.hpp"
+#include "core/error.hpp"
+
+using namespace flexmem::triaxial;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_triaxial_case(text, "case.toml");
+  } catch (const flexmem::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("triaxial case: defaults are valid and round-trip through TOML", "[triaxial_case]") {
+  const TriaxialCase d = default_triaxial_case();
+  REQUIRE_NOTHROW(validate(d));
+  const std::string text = to_toml(d);
+  const TriaxialCase back = parse_triaxial_case(text, "echo.toml");
+  CHECK(to_toml(back) == text);
+  // Every key is written, so every key gets a line number on reading back.
+  CHECK(back.lines.size() == triaxial_parameters().size());
+  // Built-in default: a few hundred particles (generation cylinder volume x solid fraction / particle volume).
+  const double volume = M_PI * 0.25 * d.specimen.diameter * d.specimen.diameter * d.specimen.height;
+  const double r3 = (std::pow(4e-3, 4) - std::pow(3e-3, 4)) / (4 * 1e-3);  // E[r^3] for r uniform in [3, 4] mm
+  CHECK(resolved_particle_count(d.specimen) == std::llround(0.58 * volume / (4.0 / 3.0 * M_PI * r3)));
+  CHECK(resolved_particle_count(d.specimen) > 200);
+  CHECK(resolved_particle_count(d.specimen) < 600);
+  CHECK(d.test.boundary == "ball");
+  CHECK(d.test.confining_stress == 50e3);
+}
+
+TEST_CASE("triaxial case: the shipped default.toml is the built-in case", "[triaxial_case]") {
+  const TriaxialCase file = read_triaxial_case(FLEXMEM_SOURCE_DIR "/cases/default.toml");
+  CHECK(to_toml(file) == to_toml(default_triaxial_case()));
+}
+
+TEST_CASE("triaxial case: unknown keys and sections name the key and the line", "[triaxial_case]") {
+  std::string e = error_of("[specimen]\ndiameter = 0.05\nfrction = 0.3\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:3:") && Catch::Contains("specimen.frction") && Catch::Contains("friction"));
+  e = error_of("[run]\nname = \"x\"\n\n[specimens]\nheight = 0.1\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:4:") && Catch::Contains("[specimens]"));
+  e = error_of("seed = 3\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:1:") && Catch::Contains("'seed'"));
+  e = error_of("[membrane.contact]\nfriction = 0.1\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:1:") && Catch::Contains("membrane.contact"));
+}
+
+TEST_CASE("triaxial case: out-of-range and wrongly typed values", "[triaxial_case]") {
+  std::string e = error_of("[test]\n\n\nconfining_stress = -5.0\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:4:") && Catch::Contains("test.confining_stress = -5") &&
+                    Catch::Contains("(0, 100000000]") && Catch::Contains("Pa"));
+  e = error_of("[specimen]\nfriction = -0.1\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("specimen.friction = -0.1") && Catch::Contains("[0, 10]"));
+  e = error_of("[specimen]\nparticle_count = 1.5\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("must be an integer"));
+  e = error_of("[test]\nboundary = \"shell\"\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("\"ball\", \"fem\", \"rigid\""));
+  e = error_of("[output]\nsnapshot_strains = [0.0, 0.1, 0.9]\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("0.9"));
+  e = error_of("[membrane]\nauto_density = 1\n");
+  CHECK_THAT(e, Catch::Contains("true or false"));
+  e = error_of("[run]\nname = \"unterminated\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("syntax"));
+  CHECK(error_of("[test]\nconfining_stress = 100000\n").empty());  // an integer is a number
+}
+
+TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]") {
+  // nu > 1/3 cannot be represented by the ball lattice (Eq. 25: Ks < 0), but is fine for a rigid wall.
+  std::string e = error_of("[membrane]\npoisson = 0.45\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("1/3"));
+  CHECK(error_of("[test]\nboundary = \"rigid\"\n[membrane]\npoisson = 0.45\n").empty());
+  CHECK(error_of("[test]\nboundary = \"fem\"\n[membrane]\npoisson = 0.5\n").empty());  // the FEM membrane takes nearly incompressible latex
+  CHECK_THAT(error_of("[membrane]\npoisson = 0.6\n"), Catch::Contains("membrane.poisson") && Catch::Contains("(-1, 0.5]"));
+  // Membrane balls as large as the particles.
+  e = error_of("[membrane]\nball_radius = 3.5e-3\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("membrane ball radius") && Catch::Contains("radius_min"));
+  // Platens closer than two particle layers.
+  e = error_of("[specimen]\nheight = 0.01\n");
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("specimen.height") && Catch::Contains("overlap"));
+  e = error_of("[specimen]\nradius_min = 5e-3\n");
+  CHECK_THAT(e, Catch::Contains("radius_min") && Catch::Contains("radius_max"));
+  e = error_of("[specimen]\nparticle_count = 2000\n");  // far denser than any sphere packing in the small cylinder
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("porosity"));
+}
+
+TEST_CASE("triaxial case: paper cases follow Tables 1-3 and the paper errata", "[triaxial_case]") {
+  const std::string dir = FLEXMEM_SOURCE_DIR "/cases/";
+  const double stress[] = {50e3, 100e3, 200e3};
+  for (int t = 1; t <= 3; ++t) {
+    for (const char* b : {"ball", "rigid"}) {
+      const TriaxialCase c = read_triaxial_case(dir + "T" + std::to_string(t) + "-" + b + ".toml");
+      CHECK(c.test.boundary == b);
+      CHECK(c.test.confining_stress == stress[t - 1]);
+      CHECK(c.test.final_axial_strain == 0.16);
+      CHECK(c.specimen.diameter == (t == 2 ? 0.0707 : 0.0708));  // Table 1
+      CHECK(0.5 * (c.specimen.radius_min + c.specimen.radius_max) == Approx(3.5e-3));  // docs/paper_errata.md
+      CHECK(membrane_radius(c) / membrane_ball_radius(c) == Approx(35.0));  // docs/paper_errata.md: R/r 35-100
+      const auto n = resolved_particle_count(c.specimen);
+      CHECK(n > 1500);  // "about 2000 specimen particles"
+      CHECK(n < 2400);
+    }
+  }
+  // Table 3 (N/m, docs/paper_errata.md): Eq. 25 with E = 1.25 MPa, nu = 0.2 and the case thickness.
+  const double kn[] = {270.63, 541.27, 902.11}, ks[] = {90.21, 180.42, 300.70};
+  for (int m = 1; m <= 3; ++m) {
+    const TriaxialCase c = read_triaxial_case(dir + "M" + std::to_string(m) + ".toml");
+    const auto& mb = c.membrane;
+    CHECK(flexmem::dem::normal_stiffness(mb.young_modulus, mb.poisson, mb.thickness) == Approx(kn[m - 1]).epsilon(2e-5));
+    CHECK(flexmem::dem::shear_stiffness(mb.young_modulus, mb.poisson, mb.thickness) == Approx(ks[m - 1]).epsilon(5e-5));
+    CHECK(c.test.boundary == "ball");
+  }
+}
+
+TEST_CASE("triaxial case: quick variant keeps porosity, radii and membrane balls", "[triaxial_case]") {
+  const TriaxialCase c = read_triaxial_case(FLEXMEM_SOURCE_DIR "/cases/T1-ball.toml");
+  const TriaxialCase q = quick_variant(c);
+  REQUIRE_NOTHROW(validate(q));
+  CHECK(resolved_particle_count(q.specimen) == Approx(150).margin(3));
+  CHECK(generation_porosity(q.specimen) == Approx(generation_porosity(c.specimen)).margin(0.01));
+  CHECK(q.specimen.height / q.specimen.diameter == Approx(c.specimen.height / c.specimen.diameter));
+  CHECK(membrane_ball_radius(q) == Approx(membrane_ball_radius(c)));
+  CHECK(q.test.final_axial_strain <= 0.03);
+}
+
+TEST_CASE("triaxial case: cases/README.md documents every key", "[triaxial_case]") {
+  const std::string readme = slurp(FLEXMEM_SOURCE_DIR "/cases/README.md");
+  REQUIRE(!readme.empty());
+  for (const Parameter& p : triaxial_parameters()) {
+    INFO(p.key);
+    CHECK(readme.find("`" + p.key + "`") != std::string::npos);
+    CHECK(readme.find(p.doc) != std::string::npos);
+  }
+}

@@ -1,0 +1,226 @@
+// The triaxial procedure on a tiny specimen: consolidation reaches sigma_3 on every wall,
+// the membrane carries the cell pressure, a resumed run is bitwise the uninterrupted one,
+// and bad input stops with a message naming the cause.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/hdf5_file.hpp"
+#include "triaxial/triaxial.hpp"
+#include "triaxial/case.hpp"
+#include "triaxial/output.hpp"
+#include "core/error.hpp"
+
+using namespace flexmem::triaxial;
+using flexmem::io::H5File;
+
+namespace {
+
+// ~260 spheres and ~600 membrane balls, sheared to 1 %: a few seconds.
+TriaxialCase tiny_case(const std::string& boundary) {
+  TriaxialCase c = default_triaxial_case();
+  c.run.name = "tiny-" + boundary;
+  c.run.threads = 1;
+  c.test.boundary = boundary;
+  c.test.final_axial_strain = 0.01;
+  c.specimen.diameter = 0.024;
+  c.specimen.height = 0.048;
+  c.specimen.radius_min = 2.0e-3;
+  c.specimen.radius_max = 2.4e-3;
+  c.specimen.porosity = 0.45;
+  c.consolidation.stress_tolerance = 0.05;
+  c.consolidation.growth_steps = 3000;
+  c.consolidation.check_interval = 100;
+  c.membrane.ball_radius = 1.5e-3;
+  c.membrane.extension = 0.003;
+  c.settle.min_steps = 200;
+  c.settle.max_steps = 6000;
+  c.output.strain_interval = 0.002;
+  c.output.snapshot_strains = {0.0, 0.01};
+  c.output.checkpoint_interval = 0.0;
+  c.output.progress_interval = 0.0;
+  return c;
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("flexmem-test-triaxial-" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TriaxialOptions quiet(const std::filesystem::path& dir, std::int64_t stop = -1) {
+  TriaxialOptions o;
+  o.out_dir = dir;
+  o.quiet = true;
+  o.stop_after_steps = stop;
+  return o;
+}
+
+TriaxialRecord read_run(const std::filesystem::path& dir) { return read_record(H5File::open_read((dir / "triaxial.h5").string()), ""); }
+
+const HistoryRow* first_shear_row(const TriaxialRecord& rec) {
+  for (const HistoryRow& r : rec.history)
+    if (r.stage == TriaxialStage::shear) return &r;
+  return nullptr;
+}
+
+// A run continued from its checkpoints ends where the uninterrupted one did, bitwise.
+void check_resumed_run(const std::filesystem::path& parts, const std::filesystem::path& whole, const TriaxialSummary& whole_summary) {
+  const TriaxialSummary b = resume_triaxial(parts, quiet(parts));
+  REQUIRE(b.finished);
+  CHECK(b.steps == whole_summary.steps);
+  CHECK(slurp(parts / "history.csv") == slurp(whole / "history.csv"));
+  const TriaxialRecord ra = read_run(whole), rb = read_run(parts);
+  REQUIRE(rb.snapshots.size() == ra.snapshots.size());
+  CHECK(rb.snapshots.back().particle_position == ra.snapshots.back().particle_position);
+  CHECK(rb.snapshots.back().membrane_position == ra.snapshots.back().membrane_position);
+}
+
+}  // namespace
+
+TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all walls", "[triaxial_run]") {
+  const TriaxialCase c = tiny_case("rigid");
+  const auto dir = fresh_dir("rigid");
+  const TriaxialSummary s = run_triaxial(c, quiet(dir));
+  REQUIRE(s.finished);
+  const TriaxialRecord rec = read_run(dir);
+  const HistoryRow* last = nullptr;
+  for (const HistoryRow& r : rec.history)
+    if (r.stage == TriaxialStage::consolidate) last = &r;
+  REQUIRE(last != nullptr);
+  const double target = c.test.confining_stress, tol = c.consolidation.stress_tolerance;
+  CHECK(std::abs(last->wall_stress_top / target - 1.0) <= tol);
+  CHECK(std::abs(last->wall_stress_bottom / target - 1.0) <= tol);
+  CHECK(std::abs(last->wall_stress_lateral / target - 1.0) <= tol);
+  // Solids over the wall-bounded volume, independently of the driver's porosity column.
+  CHECK(last->porosity > 0.3);
+  CHECK(last->porosity < 0.6);
+  CHECK(s.final_axial_strain >= c.test.final_axial_strain);
+  // The rigid wall's servo keeps sigma_3 while shearing.
+  CHECK(rec.history.back().wall_stress_lateral == Approx(target).epsilon(0.15));
+  CHECK(rec.history.back().q > 0.0);
+}
+
+TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
+  const TriaxialCase c = tiny_case("ball");
+  const auto whole = fresh_dir("ball-whole");
+  const TriaxialSummary a = run_triaxial(c, quiet(whole));
+  REQUIRE(a.finished);
+  CHECK(a.membrane_balls > 300);
+
+  const TriaxialRecord rec = read_run(whole);
+  // Start of shearing: isotropic (release servo) and the membrane's contact forces balance the
+  // applied pressure (membrane in equilibrium; 25 %: the lateral area is the mean cylinder's).
+  const HistoryRow* start = first_shear_row(rec);
+  REQUIRE(start != nullptr);
+  CHECK(start->axial_strain == 0.0);
+  CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
+  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
+  CHECK(start->volume_radial == Approx(start->volume_divergence).epsilon(1e-9));  // signed Eqs. 28, 29: one closed surface
+  REQUIRE(rec.snapshots.size() == 2);
+  CHECK(rec.snapshots[0].membrane_position.size() == static_cast<std::size_t>(a.membrane_balls));
+  // Particles get explicit vertex cells: without connectivity ParaView's XDMF reader shows none.
+  CHECK(slurp(whole / "triaxial.xdmf").find("triaxial.h5:/snapshots/0000/particles/vertex") != std::string::npos);
+  CHECK(H5File::open_read((whole / "triaxial.h5").string()).shape("/snapshots/0000/particles/vertex")[0] ==
+        rec.snapshots[0].particle_position.size());
+
+  // Interrupted twice (in consolidation and in the release stage), then resumed to the end.
+  const auto parts = fresh_dir("ball-parts");
+  CHECK_FALSE(run_triaxial(c, quiet(parts, 4000)).finished);
+  CHECK_FALSE(resume_triaxial(parts, quiet(parts, a.steps - 4000 - 3000)).finished);
+  check_resumed_run(parts, whole, a);
+}
+
+TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
+  const TriaxialCase c = tiny_case("fem");
+  const auto whole = fresh_dir("fem-whole");
+  const TriaxialSummary a = run_triaxial(c, quiet(whole));
+  REQUIRE(a.finished);
+  const TriaxialRecord rec = read_run(whole);
+  const HistoryRow* start = first_shear_row(rec);
+  REQUIRE(start != nullptr);
+  // Equilibrium at the start of shearing, as for the ball membrane: platens at sigma_3 and the
+  // contact reactions on the membrane balance the applied pressure.
+  CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
+  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
+  // The contact surface starts at the wall radius: pi R_wall^2 H bounds the Eq. 28 volume from
+  // above once the pressure has pushed the membrane onto the specimen.
+  const double R = 0.5 * c.specimen.diameter;
+  CHECK(start->volume_divergence < M_PI * R * R * start->height);
+  CHECK(start->volume_divergence > 0.9 * M_PI * R * R * start->height);
+  REQUIRE(rec.snapshots.size() == 2);
+  CHECK(rec.snapshots.back().membrane_position.size() == static_cast<std::size_t>(a.membrane_balls));
+  bool warned = false;  // 3 mm elements on 2 mm particles
+  for (const auto& n : rec.notes) warned = warned || n.find("larger than the smallest particle radius") != std::string::npos;
+  CHECK(warned);
+
+  // Interrupted in the release stage and in shearing, resumed to the end: bitwise the same.
+  const auto parts = fresh_dir("fem-parts");
+  CHECK_FALSE(run_triaxial(c, quiet(parts, a.steps - 2500)).finished);
+  CHECK_FALSE(resume_triaxial(parts, quiet(parts, 1500)).finished);
+  check_resumed_run(parts, whole, a);
+}
+
+TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equals a whole run", "[triaxial_run]") {
+  const TriaxialCase c = tiny_case("rigid");
+  const auto whole = fresh_dir("branch-whole");
+  REQUIRE(run_triaxial(c, quiet(whole)).finished);
+
+  TriaxialCase other = c;
+  other.test.boundary = "ball";  // the consolidation does not depend on the boundary
+  const auto consolidated = fresh_dir("branch-consolidated");
+  TriaxialOptions o = quiet(consolidated);
+  o.stop_when_consolidated = true;
+  const TriaxialSummary s = run_triaxial(other, o);
+  CHECK_FALSE(s.finished);
+  CHECK(s.stage == "consolidated");
+
+  const auto branch = fresh_dir("branch-rigid");
+  REQUIRE(continue_consolidated(consolidated, c, quiet(branch)).finished);
+  const TriaxialRecord ra = read_run(whole);
+  const TriaxialRecord rb = read_run(branch);
+  REQUIRE(ra.history.size() == rb.history.size());
+  CHECK(ra.history.back().q == rb.history.back().q);
+  CHECK(ra.history.back().volume_divergence == rb.history.back().volume_divergence);
+  CHECK(ra.snapshots.back().particle_position == rb.snapshots.back().particle_position);
+
+  TriaxialCase changed = c;
+  changed.specimen.friction = 0.5;  // not the specimen that was consolidated
+  CHECK_THROWS_WITH(continue_consolidated(consolidated, changed, quiet(fresh_dir("branch-bad"))),
+                    Catch::Contains("differs from the one consolidated"));
+}
+
+TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
+  TriaxialCase c = tiny_case("rigid");
+  c.consolidation.max_steps = 300;  // far too few to reach sigma_3
+  try {
+    run_triaxial(c, quiet(fresh_dir("short")));
+    FAIL("no error");
+  } catch (const flexmem::Error& e) {
+    CHECK_THAT(e.what(), Catch::Contains("did not reach sigma_3") && Catch::Contains("consolidation.max_steps"));
+  }
+  c = tiny_case("rigid");
+  c.run.timestep = 1e-3;  // s, orders above the stable step
+  try {
+    run_triaxial(c, quiet(fresh_dir("dt")));
+    FAIL("no error");
+  } catch (const flexmem::Error& e) {
+    CHECK_THAT(e.what(), Catch::Contains("run.timestep") && Catch::Contains("stable limit"));
+  }
+  CHECK_THROWS_AS(resume_triaxial(fresh_dir("nothing"), quiet(fresh_dir("nothing"))), flexmem::Error);
+  // nu above the ball lattice's 1/3 is fine for the rigid wall and the FEM membrane: the run starts.
+  for (const char* boundary : {"rigid", "fem"}) {
+    c = tiny_case(boundary);
+    c.membrane.poisson = 0.45;
+    CHECK_FALSE(run_triaxial(c, quiet(fresh_dir(std::string("nu-") + boundary), 50)).finished);
+  }
+}

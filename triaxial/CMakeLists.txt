@@ -1,0 +1,2 @@
+# The triaxial experiment: case file, stages, lateral boundaries, measurements, output, compare.
+flexmem_layer_library(flexmem_triaxial flexmem_coupling flexmem_io tomlplusplus::tomlplusplus)

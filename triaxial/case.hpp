@@ -1,0 +1,168 @@
+#pragma once
+// The triaxial case file (TOML): typed parameter structs, one table of every key with its
+// default, allowed range, unit and doc line, parsing with errors that name the key, the
+// value, the range and file:line, and the built-in default case.
+//
+// Sections: [run] numerics, [test] what is tested, [specimen] particles, [walls] rigid
+// platens and cylinder, [consolidation] servo stage, [membrane] bonded-ball membrane,
+// [settle] equilibrium stages, [output] measurements and files. cases/README.md lists every key.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace flexmem::triaxial {
+
+struct RunParameters {
+  std::string name = "default-T1-ball";
+  std::int64_t seed = 1;
+  double timestep_fraction = 0.25;  // of the critical time step
+  double timestep = 0.0;            // s, 0 = automatic
+  std::int64_t threads = 0;         // 0 = all available
+};
+
+struct TestParameters {
+  std::string boundary = "ball";        // "ball" | "rigid"
+  double confining_stress = 50e3;       // Pa, sigma_3 (Table 1, T1)
+  double platen_speed = 0.05;           // m/s, each platen (§6.1)
+  double final_axial_strain = 0.16;     // -, Eq. 30 (§6.1)
+};
+
+struct SpecimenParameters {
+  double diameter = 0.044;              // m, rigid generation cylinder
+  double height = 0.088;                // m
+  std::int64_t particle_count = 0;      // 0 = from porosity
+  double porosity = 0.42;               // -, of the generated packing in the cylinder
+  double radius_min = 3.0e-3;           // m (Table 2: ~3.5 mm mean, docs/paper_errata.md)
+  double radius_max = 4.0e-3;           // m
+  double density = 920.0;               // kg/m^3 (Table 2)
+  double normal_stiffness = 2e6;        // N/m (Table 2)
+  double shear_stiffness = 1e6;         // N/m (Table 2)
+  double friction = 0.26;               // - (Table 2)
+  double consolidation_friction = 0.1;  // -, during generation and consolidation (density)
+  double damping_ratio = 0.5;           // - (Table 2)
+  double local_damping = 0.0;           // -, Cundall alpha
+};
+
+struct WallParameters {
+  double normal_stiffness = 2e6;        // N/m
+  double shear_stiffness = 1e6;         // N/m
+  double platen_friction = 0.26;        // -
+  double cylinder_friction = 0.0;       // -
+  double damping_ratio = 0.0;           // -, a wall dashpot makes the servo chase its own velocity
+};
+
+struct ConsolidationParameters {
+  double stress_tolerance = 0.02;       // -, relative, every wall
+  double unbalanced_force_ratio = 0.02; // -
+  double servo_relaxation = 0.3;        // -
+  double servo_max_velocity = 0.1;      // m/s
+  std::int64_t max_steps = 400000;
+  std::int64_t check_interval = 200;    // steps
+  std::int64_t growth_steps = 20000;    // steps of radius expansion after placement
+};
+
+struct MembraneParameters {
+  double young_modulus = 1.25e6;        // Pa (§6.1)
+  double poisson = 0.2;                 // - (§6.1)
+  double thickness = 0.3e-3;            // m (§6.1; M1)
+  double ratio = 20.0;                  // -, R/r
+  double ball_radius = 0.0;             // m, 0 = R / ratio
+  double gap = 0.925;                   // -, R = R_wall + gap r (§5.1)
+  double extension = 0.008;             // m, beyond each platen
+  double density = 2000.0;              // kg/m^3 (Table 2)
+  bool auto_density = true;             // scale the membrane mass so it does not limit dt (§3.3.2)
+  double damping_ratio = 0.0;           // -, bonds (Table 2)
+  double local_damping = 0.3;           // -, membrane balls (undamped, the membrane rings)
+  double contact_normal_stiffness = 2e6;  // N/m, membrane-specimen
+  double contact_shear_stiffness = 1e6;   // N/m
+  double contact_friction = 0.0;          // - (Table 2, membrane)
+  double contact_damping_ratio = 0.5;     // -
+  std::int64_t pressure_interval = 10;    // steps between Eq. 27 updates (follower load)
+};
+
+struct SettleParameters {
+  double unbalanced_force_ratio = 0.02; // -
+  double stress_tolerance = 0.05;       // -, release: platen stresses vs sigma_3
+  std::int64_t min_steps = 2000;
+  std::int64_t max_steps = 40000;
+};
+
+struct OutputParameters {
+  double strain_interval = 0.002;       // -, history rows during shearing
+  std::vector<double> snapshot_strains = {0.0, 0.04, 0.08, 0.12, 0.16};
+  std::int64_t pdf_bins = 30;
+  double pdf_max_ratio = 6.0;           // -, f_n / <f_n>
+  std::int64_t profile_bins = 20;
+  double checkpoint_interval = 120.0;   // s wall-clock, 0 = only at the end of stages and on signals
+  double progress_interval = 5.0;       // s wall-clock, 0 = silent
+};
+
+struct TriaxialCase {
+  RunParameters run;
+  TestParameters test;
+  SpecimenParameters specimen;
+  WallParameters walls;
+  ConsolidationParameters consolidation;
+  MembraneParameters membrane;
+  SettleParameters settle;
+  OutputParameters output;
+
+  // Where the values came from, for messages: file path ("" = built-in) and key -> line.
+  std::string source;
+  std::map<std::string, int> lines;
+};
+
+// One documented key of the case file.
+using ValueRef = std::variant<double*, std::int64_t*, std::string*, bool*, std::vector<double>*>;
+struct Range {
+  double low = -1e300, high = 1e300;
+  bool low_open = false, high_open = false;
+  bool contains(double v) const;
+  std::string text() const;  // "(0, 1]"
+};
+struct Parameter {
+  std::string key;                   // "section.name"
+  std::string unit;                  // "Pa", "m", "-", "steps", "s"
+  std::string doc;                   // one line
+  Range range;                       // numbers (and every element of a list)
+  std::vector<std::string> choices;  // strings
+  std::function<ValueRef(TriaxialCase&)> ref;
+};
+
+// Every key, in file order.
+const std::vector<Parameter>& triaxial_parameters();
+
+// The built-in default case (T1, ball membrane, a few hundred particles, coarse membrane).
+TriaxialCase default_triaxial_case();
+
+// Reads a case file over the defaults and validates it. Throws flexmem::Error naming the file,
+// line, key, value and allowed range for syntax errors, unknown keys, wrong types and values
+// out of range or inconsistent.
+TriaxialCase read_triaxial_case(const std::filesystem::path& path);
+TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name);
+
+// Range and consistency checks (also for cases built in code); throws flexmem::Error.
+void validate(const TriaxialCase& c);
+
+// The case as TOML, every key with its value, unit and doc line: reading it back gives the same case.
+std::string to_toml(const TriaxialCase& c);
+
+// The --quick variant: same materials, a specimen of ~150 particles (geometry scaled, radii
+// kept), membrane ball radius kept, sheared to at most 3 % axial strain. See cases/README.md.
+TriaxialCase quick_variant(const TriaxialCase& c);
+
+// Derived numbers shared by the driver and the checks.
+double mean_particle_volume(const SpecimenParameters& s);  // m^3, radius uniform in [min, max]
+std::int64_t resolved_particle_count(const SpecimenParameters& s);
+double generation_porosity(const SpecimenParameters& s);   // with the resolved count
+double membrane_ball_radius(const TriaxialCase& c);       // m, requested r (mesh rounding aside)
+double membrane_radius(const TriaxialCase& c);            // m, R = R_wall + gap r
+
+// "file:line: " for a key read from a file, "" otherwise (for messages).
+std::string where(const TriaxialCase& c, const std::string& key);
+
+}  // namespace flexmem::triaxial

@@ -1,0 +1,289 @@
+#include "triaxial/output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "io/atomic_file.hpp"
+#include "io/hdf5_file.hpp"
+#include "core/error.hpp"
+
+namespace flexmem::triaxial {
+
+namespace {
+
+std::vector<double> flatten(const std::vector<Eigen::Vector3d>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const auto& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
+  return out;
+}
+
+std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v) {
+  std::vector<Eigen::Vector3d> out(v.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+  return out;
+}
+
+template <std::size_t N>
+std::vector<std::int64_t> flatten_ints(const std::vector<std::array<int, N>>& v) {
+  std::vector<std::int64_t> out;
+  out.reserve(N * v.size());
+  for (const auto& a : v)
+    for (int x : a) out.push_back(x);
+  return out;
+}
+
+template <std::size_t N>
+std::vector<std::array<int, N>> unflatten_ints(const std::vector<std::int64_t>& v) {
+  std::vector<std::array<int, N>> out(v.size() / N);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t k = 0; k < N; ++k) out[i][k] = static_cast<int>(v[N * i + k]);
+  return out;
+}
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
+  return out;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, sep)) out.push_back(item);
+  return out;
+}
+
+std::string snapshot_group(const std::string& group, std::size_t k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%04zu", k);
+  return group + "/snapshots/" + name;
+}
+
+std::string number(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+const char* stage_name(TriaxialStage s) {
+  switch (s) {
+    case TriaxialStage::generate: return "generate";
+    case TriaxialStage::consolidate: return "consolidate";
+    case TriaxialStage::install: return "install";
+    case TriaxialStage::release: return "release";
+    case TriaxialStage::shear: return "shear";
+    case TriaxialStage::done: return "done";
+    case TriaxialStage::consolidated: return "consolidated";
+  }
+  return "unknown";
+}
+
+const std::vector<std::string>& history_columns() {
+  static const std::vector<std::string> columns = {
+      "stage", "step", "time_s", "axial_strain", "volumetric_strain", "volumetric_strain_radial",
+      "sigma1_Pa", "sigma3_applied_Pa", "sigma3_measured_Pa", "q_Pa", "p_Pa",
+      "volume_divergence_m3", "volume_radial_m3", "height_m", "cross_section_m2",
+      "porosity", "coordination", "coordination_mechanical",
+      "fabric_1", "fabric_2", "fabric_3", "fabric_zz", "anisotropy_a",
+      "unbalanced_ratio", "inertial_number", "barrelling",
+      "top_force_N", "bottom_force_N", "kinetic_energy_J",
+      "wall_stress_top_Pa", "wall_stress_bottom_Pa", "wall_stress_lateral_Pa"};
+  return columns;
+}
+
+std::vector<double> HistoryRow::values() const {
+  return {static_cast<double>(stage), step, time, axial_strain, volumetric_strain, volumetric_strain_radial,
+          sigma1, sigma3_applied, sigma3_measured, q, p,
+          volume_divergence, volume_radial, height, cross_section,
+          porosity, coordination, coordination_mechanical,
+          fabric_1, fabric_2, fabric_3, fabric_zz, anisotropy,
+          unbalanced_ratio, inertial_number, barrelling,
+          top_force, bottom_force, kinetic_energy,
+          wall_stress_top, wall_stress_bottom, wall_stress_lateral};
+}
+
+namespace {
+HistoryRow row_from_values(const std::vector<double>& v) {
+  HistoryRow r;
+  std::size_t k = 0;
+  r.stage = static_cast<TriaxialStage>(static_cast<int>(v[k++]));
+  for (double* f : {&r.step, &r.time, &r.axial_strain, &r.volumetric_strain, &r.volumetric_strain_radial,
+                    &r.sigma1, &r.sigma3_applied, &r.sigma3_measured, &r.q, &r.p,
+                    &r.volume_divergence, &r.volume_radial, &r.height, &r.cross_section,
+                    &r.porosity, &r.coordination, &r.coordination_mechanical,
+                    &r.fabric_1, &r.fabric_2, &r.fabric_3, &r.fabric_zz, &r.anisotropy,
+                    &r.unbalanced_ratio, &r.inertial_number, &r.barrelling,
+                    &r.top_force, &r.bottom_force, &r.kinetic_energy,
+                    &r.wall_stress_top, &r.wall_stress_bottom, &r.wall_stress_lateral})
+    *f = v[k++];
+  return r;
+}
+}  // namespace
+
+std::string history_csv_line(const HistoryRow& row) {
+  const std::vector<double> v = row.values();
+  std::string line = stage_name(row.stage);
+  for (std::size_t k = 1; k < v.size(); ++k) line += "," + number(v[k]);
+  return line + "\n";
+}
+
+HistoryCsv::HistoryCsv(const std::filesystem::path& path, const std::vector<HistoryRow>& rows) {
+  std::string text = join(history_columns(), ",") + "\n";
+  for (const HistoryRow& r : rows) text += history_csv_line(r);
+  io::write_file_atomically(path, text);
+  stream_.open(path, std::ios::app | std::ios::binary);
+  if (!stream_) throw Error("cannot append to '" + path.string() + "'");
+}
+
+void HistoryCsv::append(const HistoryRow& row) {
+  stream_ << history_csv_line(row);
+  stream_.flush();  // an interrupted run keeps every row written so far
+}
+
+void write_record(io::H5File& f, const std::string& group, const TriaxialRecord& rec) {
+  const std::string g = group.empty() ? "" : group;
+  const std::string root = g.empty() ? "/" : g;
+  f.write_attribute(root, "name", rec.name);
+  f.write_attribute(root, "membrane_ball_radius", rec.membrane_ball_radius);
+  f.write_string(g + "/case", rec.case_toml);
+  f.write_string(g + "/notes", join(rec.notes, "\n"));
+  std::vector<double> table;
+  for (const HistoryRow& r : rec.history) {
+    const auto v = r.values();
+    table.insert(table.end(), v.begin(), v.end());
+  }
+  const std::uint64_t cols = history_columns().size();
+  f.write(g + "/history/table", table, {rec.history.size(), cols});
+  f.write_attribute(g + "/history/table", "columns", join(history_columns(), ","));
+  f.write_attribute(g + "/history/table", "stages", std::string("0 generate, 1 consolidate, 2 install, 3 release, 4 shear, 5 done, 6 consolidated"));
+  f.write(g + "/membrane/triangles", flatten_ints(rec.membrane_triangles), {rec.membrane_triangles.size(), 3});
+  f.write_attribute(g + "/snapshots", "count", static_cast<std::int64_t>(rec.snapshots.size()));
+  for (std::size_t k = 0; k < rec.snapshots.size(); ++k) {
+    const Snapshot& s = rec.snapshots[k];
+    const std::string sg = snapshot_group(g, k);
+    f.write_attribute(sg, "axial_strain", s.axial_strain);
+    f.write_attribute(sg, "time", s.time);
+    f.write_attribute(sg, "step", s.step);
+    f.write(sg + "/particles/position", flatten(s.particle_position), {s.particle_position.size(), 3});
+    f.write(sg + "/particles/velocity", flatten(s.particle_velocity), {s.particle_velocity.size(), 3});
+    f.write(sg + "/particles/radius", s.particle_radius);
+    std::vector<std::int64_t> vertex(s.particle_position.size());  // one vertex cell per particle (XDMF topology)
+    for (std::size_t i = 0; i < vertex.size(); ++i) vertex[i] = static_cast<std::int64_t>(i);
+    f.write(sg + "/particles/vertex", vertex);
+    f.write(sg + "/contacts/pairs", flatten_ints(s.contact_pairs), {s.contact_pairs.size(), 2});
+    f.write(sg + "/contacts/normal_force", s.contact_normal_force);
+    f.write(sg + "/membrane/position", flatten(s.membrane_position), {s.membrane_position.size(), 3});
+    f.write(sg + "/pdf/bin_edges", s.pdf_edges);
+    f.write(sg + "/pdf/density", s.pdf_density);
+    f.write(sg + "/profile/z", s.profile_z);
+    f.write(sg + "/profile/radius", s.profile_radius);
+  }
+}
+
+TriaxialRecord read_record(const io::H5File& f, const std::string& group) {
+  const std::string g = group.empty() ? "" : group;
+  const std::string root = g.empty() ? "/" : g;
+  TriaxialRecord rec;
+  rec.name = f.read_attribute_string(root, "name");
+  rec.membrane_ball_radius = f.read_attribute_double(root, "membrane_ball_radius");
+  rec.case_toml = f.read_string(g + "/case");
+  const std::string notes = f.read_string(g + "/notes");
+  if (!notes.empty()) rec.notes = split(notes, '\n');
+  const std::string columns = f.read_attribute_string(g + "/history/table", "columns");
+  if (columns != join(history_columns(), ",")) {
+    throw Error(f.path() + ": history columns differ from this flexmem version's; cannot resume");
+  }
+  const std::vector<double> table = f.read_doubles(g + "/history/table");
+  const std::size_t cols = history_columns().size();
+  for (std::size_t r = 0; r * cols < table.size(); ++r)
+    rec.history.push_back(row_from_values(std::vector<double>(table.begin() + r * cols, table.begin() + (r + 1) * cols)));
+  rec.membrane_triangles = unflatten_ints<3>(f.read_int64(g + "/membrane/triangles"));
+  const std::int64_t count = f.read_attribute_int64(g + "/snapshots", "count");
+  for (std::int64_t k = 0; k < count; ++k) {
+    const std::string sg = snapshot_group(g, static_cast<std::size_t>(k));
+    Snapshot s;
+    s.axial_strain = f.read_attribute_double(sg, "axial_strain");
+    s.time = f.read_attribute_double(sg, "time");
+    s.step = f.read_attribute_int64(sg, "step");
+    s.particle_position = unflatten(f.read_doubles(sg + "/particles/position"));
+    s.particle_velocity = unflatten(f.read_doubles(sg + "/particles/velocity"));
+    s.particle_radius = f.read_doubles(sg + "/particles/radius");
+    s.contact_pairs = unflatten_ints<2>(f.read_int64(sg + "/contacts/pairs"));
+    s.contact_normal_force = f.read_doubles(sg + "/contacts/normal_force");
+    s.membrane_position = unflatten(f.read_doubles(sg + "/membrane/position"));
+    s.pdf_edges = f.read_doubles(sg + "/pdf/bin_edges");
+    s.pdf_density = f.read_doubles(sg + "/pdf/density");
+    s.profile_z = f.read_doubles(sg + "/profile/z");
+    s.profile_radius = f.read_doubles(sg + "/profile/radius");
+    rec.snapshots.push_back(std::move(s));
+  }
+  return rec;
+}
+
+std::string triaxial_xdmf(const TriaxialRecord& rec, const std::string& h5) {
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n<Domain>\n";
+  auto item = [&](const std::string& path, std::size_t rows, int cols, const char* type, int precision) {
+    x << "      <DataItem Dimensions=\"" << rows;
+    if (cols > 1) x << " " << cols;
+    x << "\" NumberType=\"" << type << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << h5 << ":" << path
+      << "</DataItem>\n";
+  };
+  // Particles: points carrying their radius (ParaView: Point Gaussian with "radius" as scale array, or Glyph).
+  x << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < rec.snapshots.size(); ++k) {
+    const Snapshot& s = rec.snapshots[k];
+    const std::string sg = snapshot_group("", k);
+    const std::size_t n = s.particle_position.size();
+    x << "    <Grid Name=\"particles_" << k << "\" GridType=\"Uniform\">\n      <Time Value=\"" << s.axial_strain << "\"/>\n";
+    // With explicit connectivity ParaView's XDMF reader makes one vertex cell per particle (without, none).
+    x << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n";
+    item(sg + "/particles/vertex", n, 1, "Int", 8);
+    x << "      </Topology>\n";
+    x << "      <Geometry GeometryType=\"XYZ\">\n";
+    item(sg + "/particles/position", n, 3, "Float", 8);
+    x << "      </Geometry>\n      <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+    item(sg + "/particles/radius", n, 1, "Float", 8);
+    x << "      </Attribute>\n      <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";
+    item(sg + "/particles/velocity", n, 3, "Float", 8);
+    x << "      </Attribute>\n    </Grid>\n";
+  }
+  x << "  </Grid>\n";
+  if (!rec.membrane_triangles.empty()) {
+    x << "  <Grid Name=\"membrane\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t k = 0; k < rec.snapshots.size(); ++k) {
+      const Snapshot& s = rec.snapshots[k];
+      const std::string sg = snapshot_group("", k);
+      x << "    <Grid Name=\"membrane_" << k << "\" GridType=\"Uniform\">\n      <Time Value=\"" << s.axial_strain << "\"/>\n";
+      x << "      <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << rec.membrane_triangles.size() << "\">\n";
+      item("/membrane/triangles", rec.membrane_triangles.size(), 3, "Int", 8);
+      x << "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n";
+      item(sg + "/membrane/position", s.membrane_position.size(), 3, "Float", 8);
+      x << "      </Geometry>\n    </Grid>\n";
+    }
+    x << "  </Grid>\n";
+  }
+  x << "</Domain>\n</Xdmf>\n";
+  return x.str();
+}
+
+void write_triaxial_files(const std::filesystem::path& dir, const TriaxialRecord& record) {
+  const std::filesystem::path h5 = dir / "triaxial.h5";
+  const std::filesystem::path tmp = io::temporary_path_for(h5);
+  {
+    io::H5File f = io::H5File::create(tmp.string());
+    write_record(f, "", record);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, h5, ec);
+  if (ec) throw Error("cannot write '" + h5.string() + "': " + ec.message());
+  io::write_file_atomically(dir / "triaxial.xdmf", triaxial_xdmf(record, "triaxial.h5"));
+}
+
+}  // namespace flexmem::triaxial

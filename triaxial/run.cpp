@@ -1,0 +1,299 @@
+// The stage loop, shearing, the time step, checkpoints, progress and the run summary.
+#include "triaxial/run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "io/atomic_file.hpp"
+#include "triaxial/stop_signal.hpp"
+#include "triaxial/strains.hpp"
+#include "core/error.hpp"
+
+namespace flexmem::triaxial {
+
+using namespace triaxial_detail;
+using dem::Vec3;
+
+TriaxialRun::TriaxialRun(const TriaxialCase& c, const TriaxialOptions& o) : case_(c), options_(o) {
+  validate(case_);
+  io::ensure_writable_directory(options_.out_dir);
+  std::error_code ec;
+  std::filesystem::remove(options_.out_dir / checkpoint_file_name, ec);  // a fresh run replaces an old one
+  record_.name = case_.run.name;
+  record_.case_toml = to_toml(case_);
+  start_fresh();
+}
+
+TriaxialRun::TriaxialRun(const std::filesystem::path& dir, const TriaxialOptions& o) : options_(o) {
+  options_.out_dir = dir;
+  TriaxialCheckpoint cp = read_triaxial_checkpoint(dir / checkpoint_file_name);
+  case_ = parse_triaxial_case(cp.record.case_toml, (dir / "checkpoint.h5:/record/case").string());
+  restore(std::move(cp));
+  note("resumed at step " + std::to_string(sys_->step_count()) + " (stage " + stage_name(st_.stage) + ")");
+}
+
+// A new run in options.out_dir that starts from a consolidated specimen with another boundary.
+TriaxialRun::TriaxialRun(TriaxialCheckpoint cp, const TriaxialCase& c, const TriaxialOptions& o) : case_(c), options_(o) {
+  validate(case_);
+  if (cp.driver.stage != TriaxialStage::consolidated)
+    throw Error(std::string("branching needs a checkpoint of a consolidated specimen; this one is in stage ") + stage_name(cp.driver.stage));
+  io::ensure_writable_directory(options_.out_dir);
+  cp.record.name = case_.run.name;
+  cp.record.case_toml = to_toml(case_);
+  restore(std::move(cp));
+  note("continuing from the consolidated specimen with boundary = " + case_.test.boundary);
+}
+
+TriaxialSummary TriaxialRun::execute() {
+  StopSignalGuard guard;
+  csv_ = std::make_unique<HistoryCsv>(options_.out_dir / "history.csv", record_.history);
+  start_time_ = last_checkpoint_ = last_progress_ = Clock::now();
+  progress_step_ = origin_step_ = sys_->step_count();
+  stage_builds_ = sys_->neighbour_builds();
+  stage_clock_ = Clock::now();
+  progress_strain_ = 0.0;
+  try {
+    while (st_.stage != TriaxialStage::done) {
+      bool completed = false;
+      switch (st_.stage) {
+        case TriaxialStage::generate: completed = generate(); break;
+        case TriaxialStage::consolidate: completed = consolidate(); break;
+        case TriaxialStage::consolidated: completed = start_boundary(); break;
+        case TriaxialStage::install:
+        case TriaxialStage::release: completed = settle(); break;
+        case TriaxialStage::shear: completed = shear(); break;
+        case TriaxialStage::done: completed = true; break;
+      }
+      if (!completed) return interrupted();
+      checkpoint();
+      if (options_.stop_when_consolidated && st_.stage == TriaxialStage::consolidated) {
+        write_triaxial_files(options_.out_dir, record_);
+        return summary(false);
+      }
+    }
+  } catch (const Error& e) {
+    // Keep everything measured so far, with a last snapshot of the failed state to look at.
+    try {
+      const bool sheared = st_.stage == TriaxialStage::shear;
+      record_.snapshots.push_back(take_snapshot(sheared ? triaxial::axial_strain(st_.H0, top_z() - bottom_z()) : nan));
+      write_triaxial_files(options_.out_dir, record_);
+    } catch (const Error&) {
+    }
+    throw Error(std::string(e.what()) + "\n(run stopped in stage " + stage_name(st_.stage) + " at step " +
+                std::to_string(sys_->step_count()) + "; data written so far is in " + options_.out_dir.string() + ")");
+  }
+  write_triaxial_files(options_.out_dir, record_);
+  return summary(true);
+}
+
+void TriaxialRun::restore(TriaxialCheckpoint cp) {
+  record_ = std::move(cp.record);
+  st_ = cp.driver;
+  sys_ = std::make_unique<dem::DemSystem>(cp.dem);
+  if (cp.fem) {
+    meshes::SurfaceMesh mesh;
+    mesh.nodes = cp.fem->reference;
+    mesh.triangles = record_.membrane_triangles;
+    fem_ = std::make_unique<TriaxialFemMembrane>(*sys_, mesh, fem_params(st_.membrane_density_scale), fem_contact_params(),
+                                                 case_.specimen.radius_max);
+    fem_->restore(*cp.fem);
+  }
+}
+
+void TriaxialRun::advance() {
+  if (fem_) {
+    fem_->step(st_.dt);
+  } else {
+    sys_->step(st_.dt);
+  }
+}
+
+// Time step = fraction x the engine's critical estimate (or the fixed run.timestep, checked).
+void TriaxialRun::choose_time_step(const std::string& why) {
+  const double critical = critical_time_step();
+  if (case_.run.timestep > 0.0) {
+    if (case_.run.timestep > critical) {
+      throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", case_.run.timestep) +
+                  " s is above the stable limit " + fmt("%.6g", critical) + " s (" + why +
+                  "); use a smaller value or 0 (automatic)");
+    }
+    st_.dt = case_.run.timestep;
+  } else {
+    st_.dt = case_.run.timestep_fraction * critical;
+  }
+  note("time step " + fmt("%.4g", st_.dt) + " s = " + fmt("%.3g", st_.dt / critical) + " x critical estimate " +
+       fmt("%.4g", critical) + " s (" + why + ")");
+}
+
+// The engine rejects a step above its estimate, which can fall as contacts form: keep a margin.
+void TriaxialRun::guard_time_step() {
+  const double critical = critical_time_step();
+  if (st_.dt > 0.9 * critical) {
+    if (case_.run.timestep > 0.0) {
+      throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s is above the stable limit: 0.9 x the critical estimate " +
+                  fmt("%.6g", critical) + " s at step " + std::to_string(sys_->step_count()) + "; use a smaller value or 0 (automatic)");
+    }
+    st_.dt = case_.run.timestep_fraction * critical;
+    note("time step lowered to " + fmt("%.4g", st_.dt) + " s at step " + std::to_string(sys_->step_count()));
+  }
+}
+
+void TriaxialRun::begin_shear() {
+  const double v = case_.test.platen_speed;
+  for (int k : {st_.bottom, st_.top}) sys_->plane_wall(k).servo.enabled = false;
+  sys_->plane_wall(st_.bottom).velocity = Vec3(0, 0, v);
+  sys_->plane_wall(st_.top).velocity = Vec3(0, 0, -v);
+  if (membrane_on()) {
+    const double mid = 0.5 * (bottom_z() + top_z());
+    for (int k : st_.band) move_band_node(k, Vec3(0, 0, membrane_node(k).z() < mid ? v : -v));
+    // No second mass raise here: a paper-size T1 whose membrane mass was raised x2.8 at this point blew
+    // up twice while shearing (4-6 % strain); the default case without it did not.
+  } else {
+    update_wall_geometry();  // rigid: the cylinder servo keeps sigma_3 (it never stopped)
+  }
+  choose_time_step("shearing");
+  start_stage(TriaxialStage::shear);
+  st_.H0 = top_z() - bottom_z();
+  const Volumes vol = volumes();
+  st_.V0 = vol.divergence;
+  st_.V0_radial = vol.radial;
+  st_.next_output = 0.0;
+  st_.next_snapshot = 0;
+}
+
+bool TriaxialRun::shear() {
+  const double final_strain = case_.test.final_axial_strain;
+  std::vector<double> snaps = case_.output.snapshot_strains;
+  std::sort(snaps.begin(), snaps.end());
+  for (;;) {
+    if (!poll()) return false;
+    const std::int64_t s = sys_->step_count() - st_.stage_start;
+    if (membrane_on() && s % update_interval == 0) capture_by_platens();
+    if (pressure_active()) update_pressure(s);
+    if (!membrane_on() && s % case_.consolidation.check_interval == 0) update_wall_geometry();
+    const double strain = triaxial::axial_strain(st_.H0, top_z() - bottom_z());
+    const bool last = strain >= final_strain;
+    const bool output = strain >= st_.next_output - 1e-12 || last;
+    const bool snapshot = st_.next_snapshot < static_cast<int>(snaps.size()) && strain >= snaps[st_.next_snapshot] - 1e-12;
+    if (output || snapshot) {
+      if (!membrane_on()) update_wall_geometry();
+      const HistoryRow row = measure();
+      if (output) {
+        add_row(row);
+        while (st_.next_output <= strain + 1e-12) st_.next_output += case_.output.strain_interval;
+      }
+      while (st_.next_snapshot < static_cast<int>(snaps.size()) && strain >= snaps[st_.next_snapshot] - 1e-12) {
+        record_.snapshots.push_back(take_snapshot(strain));
+        ++st_.next_snapshot;
+      }
+      if (snapshot) write_triaxial_files(options_.out_dir, record_);
+      check_escape();
+      guard_time_step();
+    }
+    if (last) break;
+    advance();
+  }
+  start_stage(TriaxialStage::done);
+  return true;
+}
+
+void TriaxialRun::start_stage(TriaxialStage s) {
+  const std::int64_t steps = sys_->step_count() - st_.stage_start;
+  if (steps > 0) {
+    note(std::string("stage ") + stage_name(st_.stage) + ": " + std::to_string(steps) + " steps, " +
+         std::to_string(sys_->neighbour_builds() - stage_builds_) + " neighbour-list builds, " +
+         fmt("%.1f", seconds_since(stage_clock_)) + " s wall");
+  }
+  st_.stage = s;
+  st_.stage_start = sys_->step_count();
+  stage_builds_ = sys_->neighbour_builds();
+  stage_clock_ = Clock::now();
+}
+
+void TriaxialRun::add_row(const HistoryRow& row) {
+  record_.history.push_back(row);
+  csv_->append(row);
+}
+
+void TriaxialRun::note(const std::string& line) {
+  record_.notes.push_back(line);
+  if (!options_.quiet) std::fprintf(stderr, "triaxial: %s\n", line.c_str());
+}
+
+// Polled at the top of every step: signals, the test stop, checkpoints and progress.
+bool TriaxialRun::poll() {
+  ++polls_;
+  if (StopSignalGuard::stop_requested()) {
+    note("signal " + std::to_string(StopSignalGuard::signal_number()) + " received");
+    return false;
+  }
+  if (options_.stop_after_steps >= 0 && sys_->step_count() - origin_step_ >= options_.stop_after_steps) return false;
+  if (polls_ % 100 != 0) return true;
+  if (case_.output.checkpoint_interval > 0.0 && seconds_since(last_checkpoint_) >= case_.output.checkpoint_interval) checkpoint();
+  if (!options_.quiet && case_.output.progress_interval > 0.0 && seconds_since(last_progress_) >= case_.output.progress_interval) progress();
+  return true;
+}
+
+void TriaxialRun::progress() {
+  const double elapsed = seconds_since(last_progress_);
+  const double rate = (sys_->step_count() - progress_step_) / std::max(elapsed, 1e-9);
+  std::string line = std::string("[") + stage_name(st_.stage) + "] step " + std::to_string(sys_->step_count());
+  if (st_.stage == TriaxialStage::shear) {
+    const double strain = triaxial::axial_strain(st_.H0, top_z() - bottom_z());
+    const double q = record_.history.empty() ? nan : record_.history.back().q;
+    const double strain_rate = (strain - progress_strain_) / std::max(elapsed, 1e-9);
+    const double left = strain_rate > 0 ? (case_.test.final_axial_strain - strain) / strain_rate : nan;
+    line += "  eps_a " + fmt("%.2f", 100 * strain) + " %  q " + fmt("%.1f", q / 1e3) + " kPa";
+    line += "  " + fmt("%.0f", rate) + " steps/s  left ~" + fmt("%.0f", left) + " s";
+    progress_strain_ = strain;
+  } else {
+    const HistoryRow& last = record_.history.back();
+    line += "  unbalanced " + fmt("%.3g", last.unbalanced_ratio) + "  porosity " + fmt("%.4f", last.porosity) + "  " +
+            fmt("%.0f", rate) + " steps/s";
+  }
+  std::fprintf(stderr, "%s\n", line.c_str());
+  last_progress_ = Clock::now();
+  progress_step_ = sys_->step_count();
+}
+
+void TriaxialRun::checkpoint() {
+  TriaxialCheckpoint cp{sys_->get_state(), st_, record_, std::nullopt};
+  if (fem_) cp.fem = fem_->checkpoint();
+  write_triaxial_checkpoint(options_.out_dir / checkpoint_file_name, cp);
+  last_checkpoint_ = Clock::now();
+}
+
+TriaxialSummary TriaxialRun::interrupted() {
+  checkpoint();
+  write_triaxial_files(options_.out_dir, record_);
+  note("interrupted at step " + std::to_string(sys_->step_count()) + "; continue with: flexmem triaxial --resume " +
+       options_.out_dir.string());
+  return summary(false);
+}
+
+TriaxialSummary TriaxialRun::summary(bool finished) const {
+  TriaxialSummary s;
+  s.finished = finished;
+  s.stage = stage_name(st_.stage);
+  s.steps = sys_->step_count();
+  s.particles = st_.specimen;
+  s.membrane_balls = st_.membrane_count;
+  s.time_step = st_.dt;
+  s.wall_seconds = seconds_since(start_time_);
+  const std::int64_t steps_here = sys_->step_count() - (origin_step_ >= 0 ? origin_step_ : sys_->step_count());
+  s.particle_steps_per_second = steps_here * static_cast<double>(sys_->particles().size()) / std::max(s.wall_seconds, 1e-9);
+  s.consolidated_porosity = st_.consolidated_porosity;
+  s.consolidated_coordination = st_.consolidated_coordination;
+  for (const HistoryRow& r : record_.history) {
+    if (r.stage != TriaxialStage::shear && r.stage != TriaxialStage::done) continue;
+    s.final_axial_strain = r.axial_strain;
+    s.final_q = r.q;
+    s.final_volumetric_strain = r.volumetric_strain;
+    s.peak_q = std::max(s.peak_q, r.q);
+  }
+  s.notes = record_.notes;
+  return s;
+}
+
+}  // namespace flexmem::triaxial

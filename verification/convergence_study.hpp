@@ -1,0 +1,42 @@
+#pragma once
+// The radius-ratio study (paper §4.6, Fig. 5): every (ratio, model, load) case solved
+// statically on the hex lattice, written as DIR/convergence.csv, plotted by
+// scripts/plot_convergence.py into DIR/convergence.png.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "verification/load_cases.hpp"
+
+namespace flexmem::verification {
+
+struct ConvergenceStudy {
+  std::vector<double> ratios = {10, 15, 20, 25, 30, 35, 40, 50, 60, 70, 80, 90, 100};
+  std::vector<MembraneModel> models = {MembraneModel::ball, MembraneModel::fem};
+  std::vector<VerificationLoad> loads = {VerificationLoad::tension};
+  VerificationCase base;  // geometry, material, loads, bond length, end-bond factor
+  bool plot = true;
+};
+
+// --quick: ratios 10, 15, 20 unless ratios were given explicitly.
+std::vector<double> quick_ratios();
+
+struct ConvergenceRow {
+  double ratio = 0.0;
+  MembraneModel model{};
+  VerificationLoad load{};
+  VerificationResult result;  // mesh and fields dropped to keep memory small
+};
+
+std::string convergence_csv(const std::vector<ConvergenceRow>& rows);
+
+// Runs the study, calling `progress` after each case; writes DIR/convergence.csv (atomically)
+// and, if plot, DIR/convergence.png through the plot script. Throws flexmem::Error.
+std::vector<ConvergenceRow> run_convergence_study(const ConvergenceStudy& study, const std::filesystem::path& dir,
+                                                  const std::function<void(const ConvergenceRow&)>& progress);
+
+// Runs scripts/plot_convergence.py CSV PNG with /usr/bin/python3; throws flexmem::Error on failure.
+void plot_convergence(const std::filesystem::path& csv, const std::filesystem::path& png);
+
+}  // namespace flexmem::verification
