@@ -1,5 +1,5 @@
 #!/bin/sh
-# Benchmark of the membrane verification (issue 3): the full default radius-ratio study
+# Benchmark of the membrane verification (docs/verification.md): the full default radius-ratio study
 # (13 ratios, ball + FEM, tension) and single ratio-100 solves, with wall time, peak memory
 # (/usr/bin/time -v) and the machine load. Usage: bench/bench_convergence.sh [BUILD_DIR] [OUT_DIR]
 set -eu

@@ -1,9 +1,9 @@
 #!/bin/bash
 # flexmem vs LAMMPS / LIGGGHTS (/ YADE) on the peer workloads W1 'lattice' and W2 'settle'
-# (../shared/bench/PEERS.md), run back to back, alternating codes, REPEATS times, at 1 and 2
+# (bench/PEERS.md), run back to back, alternating codes, REPEATS times, at 1 and 2
 # threads (flexmem OpenMP) / MPI ranks (LAMMPS, LIGGGHTS) / OpenMP threads (YADE).
 # Prints per workload and thread count the median particle-steps/s of each code (whole-process
-# wall time, as ../shared/bench/peers/run_peers.sh), the ratios flexmem/peer, the peak memory per
+# wall time, as bench/peers/run_peers.sh), the ratios flexmem/peer, the peak memory per
 # particle, the end-of-run check (pair contacts, kinetic energy) and the machine load.
 # Environment: FLEXMEM=path/to/flexmem (default build-bench/apps/flexmem, built if missing),
 #   REPEATS=3, THREADS="1 2", WORKLOADS="w1 w2", CODES="flexmem lammps liggghts" (add yade: slow),
@@ -11,8 +11,7 @@
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
-peers=$(cd "$root/../shared/bench/peers" 2>/dev/null && pwd || echo "")
-[ -n "$peers" ] || { echo "run_bench.sh: ../shared/bench/peers not found" >&2; exit 1; }
+peers=$here/peers   # decks and particle-file generator (bench/PEERS.md)
 FLEXMEM=${FLEXMEM:-$root/build-bench/apps/flexmem}
 if [ ! -x "$FLEXMEM" ]; then
   cmake -S "$root" -B "$root/build-bench" -DCMAKE_BUILD_TYPE=Release -DFLEXMEM_TESTS=OFF >/dev/null &&
@@ -27,8 +26,8 @@ W1_STEPS=${W1_STEPS:-5000}
 W2_STEPS=${W2_STEPS:-20000}
 N=19683
 WORK=${WORK_DIR:-$(mktemp -d)}
-mkdir -p "$WORK" && cp -r "$peers/lammps" "$peers/liggghts" "$peers/yade" "$peers/gen_workloads.py" "$WORK/" && cd "$WORK" || exit 1
-[ -f data/w1.data ] && [ -f data/w2.data ] || /usr/bin/python3 gen_workloads.py data >/dev/null || exit 1
+mkdir -p "$WORK" && cp -r "$peers/lammps" "$peers/liggghts" "$peers/yade" "$WORK/" && cd "$WORK" || exit 1
+[ -f data/w1.data ] && [ -f data/w2.data ] || /usr/bin/python3 "$peers/gen_workloads.py" data >/dev/null || exit 1
 results=$WORK/results.txt
 : > "$results"
 echo "machine: $(nproc) cores; load before: $(uptime | sed 's/.*load average: //')"
@@ -44,7 +43,7 @@ for rep in $(seq 1 "$REPEATS"); do
                     [ "$t" -gt 1 ] && cmd=("${mpi[@]}" "$t" "${cmd[@]}") ;;
           liggghts) cmd=(liggghts -in liggghts/$w.in -var steps "$steps" -log none -nocite)
                     [ "$t" -gt 1 ] && cmd=("${mpi[@]}" "$t" "${cmd[@]}") ;;
-          yade)     cmd=(yade -n -j"$t" -x yade/dem.py $w "$steps") ;;
+          yade)     cmd=(yade -n -j"$t" -x yade/workload.py $w "$steps") ;;
           *) echo "unknown code $c" >&2; continue ;;
         esac
         log=$WORK/${c}_${w}_t${t}_r${rep}.log
