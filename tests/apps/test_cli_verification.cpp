@@ -2,22 +2,21 @@
 #include <catch2/catch.hpp>
 
 #include "tests/support/run_flexmem.hpp"
+#include "tests/support/files.hpp"
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+using flexmem::testing::fresh_dir;
+using flexmem::testing::slurp;
+
 namespace {
 
 using Run = flexmem::testing::CliResult;
 Run run(const std::string& args) { return flexmem::testing::run_flexmem(args); }
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(dir);
-  return dir;
-}
 
 }  // namespace
 

@@ -8,8 +8,12 @@
 #include "triaxial/case.hpp"
 #include "dem/membrane_stiffness.hpp"
 #include "core/error.hpp"
+#include "tests/support/files.hpp"
 
 using namespace flexmem::triaxial;
+
+using flexmem::testing::fresh_dir;
+using flexmem::testing::slurp;
 
 namespace {
 
@@ -22,12 +26,6 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace
 

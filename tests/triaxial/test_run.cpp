@@ -12,9 +12,13 @@
 #include "triaxial/case.hpp"
 #include "triaxial/output.hpp"
 #include "core/error.hpp"
+#include "tests/support/files.hpp"
 
 using namespace flexmem::triaxial;
 using flexmem::io::H5File;
+
+using flexmem::testing::fresh_dir;
+using flexmem::testing::slurp;
 
 namespace {
 
@@ -44,18 +48,7 @@ TriaxialCase tiny_case(const std::string& boundary) {
   return c;
 }
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("flexmem-test-triaxial-" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
-}
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TriaxialOptions quiet(const std::filesystem::path& dir, std::int64_t stop = -1) {
   TriaxialOptions o;
@@ -89,7 +82,7 @@ void check_resumed_run(const std::filesystem::path& parts, const std::filesystem
 
 TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all walls", "[triaxial_run]") {
   const TriaxialCase c = tiny_case("rigid");
-  const auto dir = fresh_dir("rigid");
+  const auto dir = fresh_dir("triaxial-rigid");
   const TriaxialSummary s = run_triaxial(c, quiet(dir));
   REQUIRE(s.finished);
   const TriaxialRecord rec = read_run(dir);
@@ -112,7 +105,7 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
 
 TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
   const TriaxialCase c = tiny_case("ball");
-  const auto whole = fresh_dir("ball-whole");
+  const auto whole = fresh_dir("triaxial-ball-whole");
   const TriaxialSummary a = run_triaxial(c, quiet(whole));
   REQUIRE(a.finished);
   CHECK(a.membrane_balls > 300);
@@ -134,7 +127,7 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
         rec.snapshots[0].particle_position.size());
 
   // Interrupted twice (in consolidation and in the release stage), then resumed to the end.
-  const auto parts = fresh_dir("ball-parts");
+  const auto parts = fresh_dir("triaxial-ball-parts");
   CHECK_FALSE(run_triaxial(c, quiet(parts, 4000)).finished);
   CHECK_FALSE(resume_triaxial(parts, quiet(parts, a.steps - 4000 - 3000)).finished);
   check_resumed_run(parts, whole, a);
@@ -142,7 +135,7 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
 
 TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
   const TriaxialCase c = tiny_case("fem");
-  const auto whole = fresh_dir("fem-whole");
+  const auto whole = fresh_dir("triaxial-fem-whole");
   const TriaxialSummary a = run_triaxial(c, quiet(whole));
   REQUIRE(a.finished);
   const TriaxialRecord rec = read_run(whole);
@@ -164,7 +157,7 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
   CHECK(warned);
 
   // Interrupted in the release stage and in shearing, resumed to the end: bitwise the same.
-  const auto parts = fresh_dir("fem-parts");
+  const auto parts = fresh_dir("triaxial-fem-parts");
   CHECK_FALSE(run_triaxial(c, quiet(parts, a.steps - 2500)).finished);
   CHECK_FALSE(resume_triaxial(parts, quiet(parts, 1500)).finished);
   check_resumed_run(parts, whole, a);
@@ -172,19 +165,19 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
 
 TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equals a whole run", "[triaxial_run]") {
   const TriaxialCase c = tiny_case("rigid");
-  const auto whole = fresh_dir("branch-whole");
+  const auto whole = fresh_dir("triaxial-branch-whole");
   REQUIRE(run_triaxial(c, quiet(whole)).finished);
 
   TriaxialCase other = c;
   other.test.boundary = "ball";  // the consolidation does not depend on the boundary
-  const auto consolidated = fresh_dir("branch-consolidated");
+  const auto consolidated = fresh_dir("triaxial-branch-consolidated");
   TriaxialOptions o = quiet(consolidated);
   o.stop_when_consolidated = true;
   const TriaxialSummary s = run_triaxial(other, o);
   CHECK_FALSE(s.finished);
   CHECK(s.stage == "consolidated");
 
-  const auto branch = fresh_dir("branch-rigid");
+  const auto branch = fresh_dir("triaxial-branch-rigid");
   REQUIRE(continue_consolidated(consolidated, c, quiet(branch)).finished);
   const TriaxialRecord ra = read_run(whole);
   const TriaxialRecord rb = read_run(branch);
@@ -195,7 +188,7 @@ TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equ
 
   TriaxialCase changed = c;
   changed.specimen.friction = 0.5;  // not the specimen that was consolidated
-  CHECK_THROWS_WITH(continue_consolidated(consolidated, changed, quiet(fresh_dir("branch-bad"))),
+  CHECK_THROWS_WITH(continue_consolidated(consolidated, changed, quiet(fresh_dir("triaxial-branch-bad"))),
                     Catch::Contains("differs from the one consolidated"));
 }
 
@@ -203,7 +196,7 @@ TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
   TriaxialCase c = tiny_case("rigid");
   c.consolidation.max_steps = 300;  // far too few to reach sigma_3
   try {
-    run_triaxial(c, quiet(fresh_dir("short")));
+    run_triaxial(c, quiet(fresh_dir("triaxial-short")));
     FAIL("no error");
   } catch (const flexmem::Error& e) {
     CHECK_THAT(e.what(), Catch::Contains("did not reach sigma_3") && Catch::Contains("consolidation.max_steps"));
@@ -211,12 +204,12 @@ TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
   c = tiny_case("rigid");
   c.run.timestep = 1e-3;  // s, orders above the stable step
   try {
-    run_triaxial(c, quiet(fresh_dir("dt")));
+    run_triaxial(c, quiet(fresh_dir("triaxial-dt")));
     FAIL("no error");
   } catch (const flexmem::Error& e) {
     CHECK_THAT(e.what(), Catch::Contains("run.timestep") && Catch::Contains("stable limit"));
   }
-  CHECK_THROWS_AS(resume_triaxial(fresh_dir("nothing"), quiet(fresh_dir("nothing"))), flexmem::Error);
+  CHECK_THROWS_AS(resume_triaxial(fresh_dir("triaxial-nothing"), quiet(fresh_dir("triaxial-nothing"))), flexmem::Error);
   // nu above the ball lattice's 1/3 is fine for the rigid wall and the FEM membrane: the run starts.
   for (const char* boundary : {"rigid", "fem"}) {
     c = tiny_case(boundary);

@@ -10,10 +10,14 @@
 #include "verification/load_cases.hpp"
 #include "verification/output.hpp"
 #include "core/error.hpp"
+#include "tests/support/files.hpp"
 
 using namespace flexmem;
 using verification::MembraneModel;
 using verification::VerificationLoad;
+
+using flexmem::testing::fresh_dir;
+using flexmem::testing::slurp;
 
 namespace {
 
@@ -32,12 +36,6 @@ double extra(const verification::VerificationResult& r, const std::string& key) 
   return 0.0;
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace
 
