@@ -4,21 +4,17 @@
 #include <sstream>
 #include <string>
 
+#include "apps/case_options.hpp"
 #include "apps/commands.hpp"
-#include "io/plot_script.hpp"
-#include "triaxial/case.hpp"
 #include "triaxial/compare.hpp"
 #include "core/error.hpp"
 
 namespace flexmem::apps {
 namespace {
 
-struct CompareCommandOptions {
-  std::string case_file;
+struct CompareCommandOptions : CaseOptions {
   std::string out = "compare-out";
   std::string boundaries = "rigid,ball,fem";
-  bool quick = false, no_plots = false, quiet = false;
-  int threads = -1;
 };
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -30,9 +26,7 @@ std::vector<std::string> split_list(const std::string& text) {
 }
 
 void run(const CompareCommandOptions& o) {
-  triaxial::TriaxialCase c = o.case_file.empty() ? triaxial::default_triaxial_case() : triaxial::read_triaxial_case(o.case_file);
-  if (o.quick) c = triaxial::quick_variant(c);
-  if (o.threads >= 0) c.run.threads = o.threads;
+  const triaxial::TriaxialCase c = load_case(o);
   triaxial::CompareOptions options;
   options.out_dir = o.out;
   options.boundaries = split_list(o.boundaries);
@@ -51,12 +45,7 @@ void run(const CompareCommandOptions& o) {
   for (const auto& r : rows) args.push_back(r.run_dir.string());
   args.push_back("--out");
   args.push_back(o.out);
-  try {
-    io::run_plot_script("plot_triaxial.py", args);
-    std::printf("figures: overlay PNGs written to %s\n", o.out.c_str());
-  } catch (const Error& e) {
-    std::printf("figures: %s\n", e.what());
-  }
+  draw_figures(args, "overlay PNGs written to " + o.out);
 }
 
 }  // namespace
@@ -68,14 +57,10 @@ void add_compare_command(CLI::App& app) {
       "Triaxial test with several lateral boundaries on one consolidated specimen (consolidated once, each boundary\n"
       "continues from that checkpoint); writes DIR/compare.csv and overlay figures. Run it again to continue after an\n"
       "interruption.");
-  cmd->add_option("case", o->case_file, "TOML case file (cases/*.toml); its test.boundary is ignored")->check(CLI::ExistingFile);
+  add_case_options(*cmd, *o, "TOML case file (cases/*.toml); its test.boundary is ignored");
   cmd->add_option("--boundaries", o->boundaries, "comma-separated list of rigid, ball, fem")->capture_default_str();
   cmd->add_option("--out,-o", o->out, "output folder: consolidated/, one folder per boundary, compare.csv, overlay PNGs")
       ->capture_default_str();
-  cmd->add_flag("--quick", o->quick, "small fast version: ~150 particles, to at most 3 % axial strain");
-  cmd->add_flag("--no-plots", o->no_plots, "do not draw the overlay figures");
-  cmd->add_flag("--quiet,-q", o->quiet, "no progress lines");
-  cmd->add_option("--threads", o->threads, "OpenMP threads (overrides run.threads; 0 = all)")->check(CLI::Range(0, 1024));
   cmd->callback([o] { run(*o); });
 }
 

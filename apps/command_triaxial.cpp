@@ -5,32 +5,22 @@
 #include <memory>
 #include <string>
 
+#include "apps/case_options.hpp"
 #include "apps/commands.hpp"
-#include "io/plot_script.hpp"
 #include "triaxial/triaxial.hpp"
-#include "triaxial/case.hpp"
 #include "core/error.hpp"
 
 namespace flexmem::apps {
 namespace {
 
-struct TriaxialCommandOptions {
-  std::string case_file;
+struct TriaxialCommandOptions : CaseOptions {
   std::string out = "triaxial-out";
   std::string resume;
-  bool quick = false, print_case = false, no_plots = false, quiet = false;
+  bool print_case = false;
   long long stop_after_steps = -1;
-  int threads = -1;
 };
 
-void make_figures(const std::filesystem::path& dir) {
-  try {
-    io::run_plot_script("plot_triaxial.py", {dir.string()});
-    std::printf("figures: PNGs written to %s\n", dir.c_str());
-  } catch (const Error& e) {
-    std::printf("figures: %s\n", e.what());  // the run's data is complete without them
-  }
-}
+void make_figures(const std::filesystem::path& dir) { draw_figures({dir.string()}, "PNGs written to " + dir.string()); }
 
 void print_summary(const triaxial::TriaxialSummary& s, const std::filesystem::path& dir) {
   if (!s.finished) {
@@ -58,9 +48,7 @@ void run(const TriaxialCommandOptions& o) {
     if (summary.finished && !o.no_plots) make_figures(o.resume);
     return;
   }
-  triaxial::TriaxialCase c = o.case_file.empty() ? triaxial::default_triaxial_case() : triaxial::read_triaxial_case(o.case_file);
-  if (o.quick) c = triaxial::quick_variant(c);
-  if (o.threads >= 0) c.run.threads = o.threads;  // results do not depend on it
+  const triaxial::TriaxialCase c = load_case(o);
   triaxial::validate(c);
   if (o.print_case) {
     std::fputs(triaxial::to_toml(c).c_str(), stdout);
@@ -81,15 +69,11 @@ void add_triaxial_command(CLI::App& app) {
       "Drained DEM triaxial test with a bonded-ball membrane, an FEM membrane or a rigid wall (paper §5-§8); with no\n"
       "CASE.toml the"
       " built-in default case (T1, ball membrane, small specimen). Keys: cases/README.md.");
-  cmd->add_option("case", o->case_file, "TOML case file (cases/*.toml)")->check(CLI::ExistingFile);
+  add_case_options(*cmd, *o, "TOML case file (cases/*.toml)");
   cmd->add_option("--out,-o", o->out, "output folder (history.csv, triaxial.h5, triaxial.xdmf, checkpoint.h5, PNGs)")
       ->capture_default_str();
-  cmd->add_flag("--quick", o->quick, "small fast version: ~150 particles, to at most 3 % axial strain");
   cmd->add_option("--resume", o->resume, "continue the interrupted run in this folder")->check(CLI::ExistingDirectory);
   cmd->add_flag("--print-case", o->print_case, "print the resolved case (every key) as TOML and exit");
-  cmd->add_flag("--no-plots", o->no_plots, "do not run scripts/plot_triaxial.py at the end");
-  cmd->add_flag("--quiet,-q", o->quiet, "no progress lines");
-  cmd->add_option("--threads", o->threads, "OpenMP threads (overrides run.threads; 0 = all)")->check(CLI::Range(0, 1024));
   cmd->add_option("--stop-after-steps", o->stop_after_steps, "testing: checkpoint and stop after this many steps")
       ->group("");  // hidden
   cmd->callback([o] { run(*o); });

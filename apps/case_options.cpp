@@ -1,0 +1,34 @@
+#include "apps/case_options.hpp"
+
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "io/plot_script.hpp"
+
+namespace flexmem::apps {
+
+void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_help) {
+  cmd.add_option("case", o.case_file, case_help)->check(CLI::ExistingFile);
+  cmd.add_flag("--quick", o.quick, "small fast version: ~150 particles, to at most 3 % axial strain");
+  cmd.add_flag("--no-plots", o.no_plots, "do not draw the figures (scripts/plot_triaxial.py)");
+  cmd.add_flag("--quiet,-q", o.quiet, "no progress lines");
+  cmd.add_option("--threads", o.threads, "OpenMP threads (overrides run.threads; 0 = all)")->check(CLI::Range(0, 1024));
+}
+
+triaxial::TriaxialCase load_case(const CaseOptions& o) {
+  triaxial::TriaxialCase c = o.case_file.empty() ? triaxial::default_triaxial_case() : triaxial::read_triaxial_case(o.case_file);
+  if (o.quick) c = triaxial::quick_variant(c);
+  if (o.threads >= 0) c.run.threads = o.threads;
+  return c;
+}
+
+void draw_figures(const std::vector<std::string>& args, const std::string& done) {
+  try {
+    io::run_plot_script("plot_triaxial.py", args);
+    std::printf("figures: %s\n", done.c_str());
+  } catch (const Error& e) {
+    std::printf("figures: %s\n", e.what());
+  }
+}
+
+}  // namespace flexmem::apps

@@ -1,0 +1,28 @@
+#pragma once
+// The options every case-driven command shares (triaxial, compare): the case file, --quick,
+// --threads, --no-plots, --quiet; and the figure step that may fail without failing the run.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "triaxial/case.hpp"
+
+namespace flexmem::apps {
+
+struct CaseOptions {
+  std::string case_file;
+  bool quick = false, no_plots = false, quiet = false;
+  int threads = -1;  // -1: the case's run.threads
+};
+
+// Registers CASE.toml (described by `case_help`), --quick, --no-plots, --quiet/-q and --threads.
+void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_help);
+
+// The case file (or the built-in default) with --quick and --threads applied.
+triaxial::TriaxialCase load_case(const CaseOptions& o);
+
+// Runs scripts/plot_triaxial.py with `args` and prints `done` or why the figures are missing
+// (the run's data is complete without them).
+void draw_figures(const std::vector<std::string>& args, const std::string& done);
+
+}  // namespace flexmem::apps
