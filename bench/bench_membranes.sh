@@ -9,12 +9,7 @@
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
-FLEXMEM=${FLEXMEM:-$root/build-bench/apps/flexmem}
-if [ ! -x "$FLEXMEM" ]; then
-  cmake -S "$root" -B "$root/build-bench" -DCMAKE_BUILD_TYPE=Release -DFLEXMEM_TESTS=OFF >/dev/null &&
-    cmake --build "$root/build-bench" -j2 --target flexmem >/dev/null || exit 1
-  FLEXMEM=$root/build-bench/apps/flexmem
-fi
+. "$here/find_flexmem.sh"
 THREADS=${THREADS:-1}
 WORK=${WORK_DIR:-$(mktemp -d)}
 echo "machine load before: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores, threads $THREADS"

@@ -12,12 +12,7 @@ set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
 peers=$here/peers   # decks and particle-file generator (bench/PEERS.md)
-FLEXMEM=${FLEXMEM:-$root/build-bench/apps/flexmem}
-if [ ! -x "$FLEXMEM" ]; then
-  cmake -S "$root" -B "$root/build-bench" -DCMAKE_BUILD_TYPE=Release -DFLEXMEM_TESTS=OFF >/dev/null &&
-    cmake --build "$root/build-bench" -j2 --target flexmem >/dev/null || exit 1
-  FLEXMEM=$root/build-bench/apps/flexmem
-fi
+. "$here/find_flexmem.sh"
 REPEATS=${REPEATS:-3}
 THREADS=${THREADS:-"1 2"}
 WORKLOADS=${WORKLOADS:-"w1 w2"}
