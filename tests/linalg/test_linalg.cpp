@@ -69,7 +69,7 @@ TEST_CASE("static solve: a prescribed end displacement stretches the chain unifo
   CHECK(s.reactions[1] == Approx(k * d / springs).epsilon(1e-12));
 }
 
-TEST_CASE("Dirichlet elimination rejects a repeated or out-of-range dof; a free chain is a mechanism", "[linalg]") {
+TEST_CASE("Dirichlet elimination rejects a repeated or out-of-range dof, a free chain is a mechanism", "[linalg]") {
   const SparseMatrix K = chain_stiffness(3, 1.0);
   const Eigen::VectorXd f = Eigen::VectorXd::Zero(4);
   CHECK_THROWS_AS(reduce(K, f, {{1, 0.0}, {1, 0.0}}), flexmem::Error);
