@@ -14,6 +14,13 @@
 // state is left as computed) and on dt above the critical estimate.
 // Changing radius, mass, material, a wall normal/axis or adding particles through the
 // accessors needs invalidate_neighbours() (the add_* calls do it themselves).
+//
+// Sources: system_setup.cpp (constructors, materials, contact table, particles, bonds, walls),
+// system_neighbours.cpp (bond exclusions, list build, critical step estimate),
+// system_forces.cpp (pair rows, wall contacts, bonds, force hook, evaluate),
+// system_step.cpp (velocity Verlet first half, step, run), system_measures.cpp (contacts,
+// bonds, energies, momenta), system_state.cpp (get_state, put_state); system_kernels.hpp
+// holds the inline kick and reduction blocks they share.
 #include <array>
 #include <cstdint>
 #include <functional>

@@ -1,0 +1,377 @@
+// DemSystem force evaluation: pair contact rows, wall contacts, gravity and external loads,
+// bonds, force contributors, and the deterministic reductions of it all.
+#include "dem/system.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "dem/system_kernels.hpp"
+
+namespace flexmem::dem {
+
+// Pair contacts of one block of rows: touching pairs are collected into SoA batches,
+// evaluated by the vectorized law, then scattered in ascending pair order (a partner owned by
+// another thread, at or beyond owned_end, goes to `ghosts` instead).
+template <bool Track>
+void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts, Sums& s,
+                          LinearContactBatch& B) {
+  const int n = p_.size();
+  const int i_end = std::min(n, (b + 1) * kBlock);
+  const Vec3* __restrict x = p_.position.data();
+  const Vec3* __restrict v = p_.velocity.data();
+  const Vec3* __restrict w = p_.angular_velocity.data();
+  const double* __restrict r = p_.radius.data();
+  Vec3* __restrict f = p_.force.data();
+  Vec3* __restrict t = p_.torque.data();
+  const int* __restrict row = list_.row_start.data();
+  const int* __restrict partner = list_.partner.data();
+  const LinearContactCoeffs* __restrict coeffs = coeffs_.data();
+  Vec3* __restrict shear = shear_.data();
+  const int n_pairs = list_.pairs();
+  auto flush = [&] {
+    linear_contact_batch(B, dt, update, Track);
+    for (int k = 0; k < B.size; ++k) {
+      const int q = B.pair[k];
+      shear[q] = Vec3(B.sx[k], B.sy[k], B.sz[k]);
+      if constexpr (Track) {
+        s.viscous += B.dvisc[k];
+        s.friction += B.dfric[k];
+      }
+      const int i = B.i[k], j = B.j[k];
+      double* fi = f[i].data();
+      double* ti = t[i].data();
+      const double ri = r[i];
+      fi[0] += B.fx[k];
+      fi[1] += B.fy[k];
+      fi[2] += B.fz[k];
+      ti[0] -= ri * B.ax[k];
+      ti[1] -= ri * B.ay[k];
+      ti[2] -= ri * B.az[k];
+      if (j < owned_end) {
+        double* fj = f[j].data();
+        double* tj = t[j].data();
+        const double rj = r[j];
+        fj[0] -= B.fx[k];
+        fj[1] -= B.fy[k];
+        fj[2] -= B.fz[k];
+        tj[0] -= rj * B.ax[k];
+        tj[1] -= rj * B.ay[k];
+        tj[2] -= rj * B.az[k];
+      } else {  // j belongs to another thread: added after the barrier, in this order
+        ghosts.push_back({j, {B.fx[k], B.fy[k], B.fz[k]}, {B.ax[k], B.ay[k], B.az[k]}});
+      }
+    }
+    B.size = 0;
+    B.shear_damping = false;
+  };
+  B.size = 0;
+  B.shear_damping = false;
+  for (int i = b * kBlock; i < i_end; ++i) {
+    const int q_end = row[i + 1];
+    int q = row[i];
+    if (q == q_end) continue;
+    const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+    const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
+    const double ri = r[i];
+    const double sw0 = ri * w[i][0], sw1 = ri * w[i][1], sw2 = ri * w[i][2];
+    for (; q < q_end; ++q) {
+      const int j = partner[q];
+      if (q + 16 < n_pairs) {  // partners far ahead in memory: fetch them early
+        const int jf = partner[q + 16];
+        __builtin_prefetch(x[jf].data());
+        __builtin_prefetch(v[jf].data());
+        __builtin_prefetch(w[jf].data());
+      }
+      const double* xj = x[j].data();
+      const double dx = xi0 - xj[0], dy = xi1 - xj[1], dz = xi2 - xj[2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      const double rj = r[j];
+      const double radsum = ri + rj;
+      if (rsq >= radsum * radsum) {
+        if (update) shear[q].setZero();  // history ends with the contact
+        continue;
+      }
+      const int k = B.size++;
+      const double* vj = v[j].data();
+      const double* wj = w[j].data();
+      const LinearContactCoeffs& c = coeffs[q];
+      B.pair[k] = q;
+      B.i[k] = i;
+      B.j[k] = j;
+      B.dx[k] = dx;
+      B.dy[k] = dy;
+      B.dz[k] = dz;
+      B.rsq[k] = rsq;
+      B.radsum[k] = radsum;
+      B.dvx[k] = vi0 - vj[0];
+      B.dvy[k] = vi1 - vj[1];
+      B.dvz[k] = vi2 - vj[2];
+      B.spx[k] = sw0 + rj * wj[0];
+      B.spy[k] = sw1 + rj * wj[1];
+      B.spz[k] = sw2 + rj * wj[2];
+      B.kn[k] = c.kn;
+      B.kt[k] = c.kt;
+      B.mu[k] = c.mu;
+      B.cn[k] = c.cn;
+      B.ct[k] = c.ct;
+      B.shear_damping = B.shear_damping || c.ct != 0.0;
+      B.sx[k] = shear[q][0];
+      B.sy[k] = shear[q][1];
+      B.sz[k] = shear[q][2];
+      if (B.size == LinearContactBatch::capacity) flush();
+    }
+  }
+  if (B.size > 0) flush();
+}
+
+// One wall contact of particle i (normal nrm from the wall to the particle, gap dist < r_i).
+template <bool Track>
+[[gnu::always_inline]] inline void DemSystem::wall_contact(int i, int mat, const Vec3& nrm, double dist,
+                                                           const Vec3& vw, double dt, bool update,
+                                                           Vec3& sh, double* f, double* t,
+                                                           WallLoad& load, Sums& s) {
+  const double ri = p_.radius[i];
+  const LinearContactParams& cp = table_[mat * table_size_ + p_.material[i]];
+  const double m = p_.mass[i];  // wall: infinite mass, meff = m
+  const LinearContactCoeffs co{cp.normal_stiffness, cp.shear_stiffness, cp.friction,
+                               normal_damping_coefficient(cp, m), shear_damping_coefficient(cp, m)};
+  const Vec3& v = p_.velocity[i];
+  const Vec3& w = p_.angular_velocity[i];
+  const Vec3 dv(v[0] - vw[0], v[1] - vw[1], v[2] - vw[2]);
+  const Vec3 spin(ri * w[0], ri * w[1], ri * w[2]);
+  const LinearContactForce c = linear_contact(co, nrm, ri - dist, dv, spin, dt, update, sh);
+  for (int d = 0; d < 3; ++d) {
+    f[d] += c.force[d];
+    t[d] -= ri * c.torque_arm[d];
+    load.force[d] -= c.force[d];
+  }
+  load.normal_force += c.normal_force;
+  load.stiffness += co.kn;
+  load.damping += co.cn;
+  ++load.contacts;
+  if constexpr (Track) {
+    s.viscous += c.dissipated_viscous;
+    s.friction += c.dissipated_friction;
+    s.walls += (c.force[0] * vw[0] + c.force[1] * vw[1] + c.force[2] * vw[2]) * dt;
+  }
+}
+
+// Walls, gravity and external load of particle i; wall loads go to this block's slots.
+template <bool Track>
+[[gnu::always_inline]] inline void DemSystem::particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s) {
+  double* fp = p_.force[i].data();
+  double* tp = p_.torque[i].data();
+  double f[3] = {fp[0], fp[1], fp[2]};
+  double t[3] = {tp[0], tp[1], tp[2]};
+  const double* xp = p_.position[i].data();
+  const double x0 = xp[0], x1 = xp[1], x2 = xp[2];
+  const double ri = p_.radius[i];
+  const int P = static_cast<int>(planes_.size());
+  std::uint32_t touch = wall_touch_[i];
+  // Only walls that were within r + skin at the last build can touch (Verlet idea for walls).
+  const PlaneGeom* pg = plane_geom_.data();
+  for (std::uint32_t todo = wall_candidates_[i] | touch; todo; todo &= todo - 1) {
+    const int k = std::countr_zero(todo);
+    const std::uint32_t bit = 1u << k;
+    if (k < P) {
+      const double gap = x0 * pg[k].n[0] + x1 * pg[k].n[1] + x2 * pg[k].n[2] - pg[k].offset;
+      if (gap < ri) {
+        const PlaneWall& pw = planes_[k];
+        touch |= bit;
+        wall_contact<Track>(i, pw.material, pw.normal, gap, pw.velocity, dt, update, wall_shear_[k][i], f, t,
+                            loads[k], s);
+        continue;
+      }
+    } else {
+      const CylinderWall& cw = cylinders_[k - P];
+      const Vec3 rel(x0 - cw.axis_point[0], x1 - cw.axis_point[1], x2 - cw.axis_point[2]);
+      const Vec3 rad = rel - rel.dot(cw.axis) * cw.axis;
+      const double rho = rad.norm();
+      const double gap = cw.radius - rho;
+      if (gap < ri && rho > 0.0 && cw.enabled) {
+        touch |= bit;
+        const Vec3 nrm = -rad / rho;                // from the wall towards the axis
+        const Vec3 vw = -cw.radial_velocity * nrm;  // dR/dt moves the surface along e_r
+        wall_contact<Track>(i, cw.material, nrm, gap, vw, dt, update, wall_shear_[k][i], f, t, loads[k], s);
+        continue;
+      }
+    }
+    if (touch & bit) {
+      if (update) wall_shear_[k][i].setZero();  // history ends with the contact
+      touch &= ~bit;
+    }
+  }
+  if (update) wall_touch_[i] = touch;
+  const double gm = gravity_mass_[i];  // gravity acts on the true (unscaled) mass
+  const double* fe = p_.external_force[i].data();
+  const double* te = p_.external_torque[i].data();
+  const double* g = config_.gravity.data();
+  for (int d = 0; d < 3; ++d) {
+    fp[d] = f[d] + gm * g[d] + fe[d];
+    tp[d] = t[d] + te[d];
+  }
+}
+
+
+template <bool Track>
+void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
+  const int n = p_.size();
+  const int nb = block_count(n);
+  const int nt = working_threads();
+  const int W = static_cast<int>(planes_.size() + cylinders_.size());
+  sums_.assign(nb, Sums{});
+  if (static_cast<int>(batch_.size()) < nt) batch_.resize(nt);
+  plane_geom_.resize(planes_.size());
+  for (std::size_t k = 0; k < planes_.size(); ++k) {
+    const PlaneWall& pw = planes_[k];
+    plane_geom_[k] = {{pw.normal[0], pw.normal[1], pw.normal[2]},
+                      pw.enabled ? pw.normal.dot(pw.point) : -std::numeric_limits<double>::infinity()};
+  }
+  wall_partial_.assign(static_cast<std::size_t>(nb) * W, WallLoad{});
+  if (!zeroed) {
+    std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
+    std::fill(p_.torque.begin(), p_.torque.end(), Vec3::Zero());
+  }
+  // Each thread owns a contiguous range of blocks and scatters pair forces into its own
+  // particles; a contribution to another thread's particle is kept as a ghost and added by
+  // the owner after the barrier, in thread then pair order. Deterministic for a given
+  // thread count (one thread: plain serial scatter).
+  if (static_cast<int>(ghosts_.size()) < nt) ghosts_.resize(nt);
+  auto owned = [&](int t, int& b0, int& b1) {
+    b0 = static_cast<int>(static_cast<long long>(nb) * t / nt);
+    b1 = static_cast<int>(static_cast<long long>(nb) * (t + 1) / nt);
+  };
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    const int t = nt > 1 ? omp_get_thread_num() : 0;
+    int b0 = 0, b1 = 0;
+    owned(t, b0, b1);
+    const int lo = std::min(n, b0 * kBlock), hi = std::min(n, b1 * kBlock);
+    ghosts_[t].clear();
+    for (int b = b0; b < b1; ++b) pair_rows<Track>(b, dt, update, hi, ghosts_[t], sums_[b], batch_[t]);
+#pragma omp barrier
+    for (int u = 0; u < t; ++u)
+      for (const Ghost& g : ghosts_[u]) {
+        if (g.j < lo || g.j >= hi) continue;
+        const double rj = p_.radius[g.j];
+        double* fj = p_.force[g.j].data();
+        double* tj = p_.torque[g.j].data();
+        for (int d = 0; d < 3; ++d) {
+          fj[d] -= g.f[d];
+          tj[d] -= rj * g.a[d];
+        }
+      }
+    for (int b = b0; b < b1; ++b) {
+      const int i_end = std::min(n, (b + 1) * kBlock);
+      for (int i = b * kBlock; i < i_end; ++i) {
+        particle_loads<Track>(i, dt, update, wall_partial_.data() + static_cast<std::size_t>(b) * W, sums_[b]);
+        if (fuse_kick) finish_particle<Track>(i, dt, sums_[b]);
+      }
+    }
+  }
+  if (!bonds_.empty()) bond_forces(dt, update);
+  if (hook_) hook_(p_, time_);
+  // Wall loads: block partial sums in block order.
+  for (int k = 0; k < W; ++k) {
+    WallLoad L;
+    for (int b = 0; b < nb; ++b) {
+      const WallLoad& q = wall_partial_[static_cast<std::size_t>(b) * W + k];
+      L.force += q.force;
+      L.normal_force += q.normal_force;
+      L.stiffness += q.stiffness;
+      L.damping += q.damping;
+      L.contacts += q.contacts;
+    }
+    const int P = static_cast<int>(planes_.size());
+    if (k < P) {
+      L.stress = L.normal_force / planes_[k].area;
+      plane_loads_[k] = L;
+    } else {
+      const CylinderWall& c = cylinders_[k - P];
+      L.stress = L.normal_force / (2.0 * std::numbers::pi * c.radius * c.height);
+      cylinder_loads_[k - P] = L;
+    }
+  }
+}
+
+void DemSystem::bond_forces(double dt, bool update) {
+  const int nbnd = static_cast<int>(bonds_.size());
+  bond_force_.resize(nbnd);
+  bond_arm_.resize(nbnd);
+  bond_diss_.resize(nbnd);
+  bond_state_.resize(nbnd);
+#pragma omp parallel for num_threads(working_threads()) schedule(static) if (nbnd > 4096)
+  for (int k = 0; k < nbnd; ++k) {
+    Bond& b = bonds_[k];
+    bond_state_[k] = 0;
+    if (b.broken) continue;
+    const BondParams& bp = bond_params_[b.params];
+    const Vec3 d = p_.position[b.i] - p_.position[b.j];
+    const double len = d.norm();
+    const double meff = effective_mass(p_.mass[b.i], p_.mass[b.j]);
+    const double cn = 2.0 * bp.normal_damping_ratio * std::sqrt(meff * bp.normal_stiffness);
+    const double cs = 2.0 * bp.shear_damping_ratio * std::sqrt(meff * bp.shear_stiffness);
+    const BondForce bf = bond_force(bp.normal_stiffness, bp.shear_stiffness, cn, cs, b.rest_length,
+                                    d / len, len, p_.velocity[b.i] - p_.velocity[b.j],
+                                    p_.radius[b.i] * p_.angular_velocity[b.i] +
+                                        p_.radius[b.j] * p_.angular_velocity[b.j],
+                                    dt, update, b.shear);
+    bond_force_[k] = bf.force;
+    bond_arm_[k] = bf.torque_arm;
+    bond_diss_[k] = bf.dissipated_viscous;
+    const bool breaks = bf.normal_force > bp.normal_strength || bf.shear_force > bp.shear_strength;
+    bond_state_[k] = breaks ? 2 : 1;
+  }
+  bool any_broken = false;
+  for (int k = 0; k < nbnd; ++k) {  // serial scatter in bond order: deterministic
+    if (bond_state_[k] == 0) continue;
+    Bond& b = bonds_[k];
+    if (bond_state_[k] == 2) {
+      if (update) {
+        b.broken = true;
+        any_broken = true;
+      }
+      continue;
+    }
+    p_.force[b.i] += bond_force_[k];
+    p_.force[b.j] -= bond_force_[k];
+    p_.torque[b.i] -= p_.radius[b.i] * bond_arm_[k];
+    p_.torque[b.j] -= p_.radius[b.j] * bond_arm_[k];
+    if (config_.track_energy && update) acc_.dissipated_viscous += bond_diss_[k];
+  }
+  if (any_broken) {
+    rebuild_exclusions();
+    list_valid_ = false;  // broken pairs may now touch
+  }
+}
+
+void DemSystem::accumulate(const std::vector<Sums>& sums) {
+  for (const Sums& s : sums) {
+    acc_.dissipated_viscous += s.viscous;
+    acc_.dissipated_friction += s.friction;
+    acc_.dissipated_local += s.local;
+    acc_.work_gravity += s.gravity;
+    acc_.work_external += s.external;
+    acc_.work_walls += s.walls;
+  }
+}
+
+void DemSystem::compute_forces() {
+  if (!list_valid_) build_list_from(p_.position);
+  if (config_.track_energy)
+    evaluate<true>(0.0, false, false, false);
+  else
+    evaluate<false>(0.0, false, false, false);
+  forces_current_ = true;
+}
+
+// Used by compute_forces here and by step (system_step.cpp).
+template void DemSystem::evaluate<true>(double, bool, bool, bool);
+template void DemSystem::evaluate<false>(double, bool, bool, bool);
+
+}  // namespace flexmem::dem
