@@ -12,9 +12,9 @@ namespace flexmem::coupling {
 CoupledMembraneSystem::CoupledMembraneSystem(dem::DemSystem& dem, fem::ExplicitMembrane& membrane,
                                              MembraneContacts& contacts)
     : dem_(dem), membrane_(membrane), contacts_(contacts) {
-  // The hook runs after the drift of a step, and also when the DEM re-evaluates forces
+  // The contributor runs after the drift of a step, and also when the DEM re-evaluates forces
   // without stepping (first step, rebuilt lists): then shear springs must not advance.
-  dem_.set_force_hook([this](dem::Particles& p, double) {
+  registration_ = dem_.add_force_contributor("membrane contacts", [this](dem::Particles& p, double) {
     const bool after_drift = dem_.step_count() != steps_before_;
     for (auto& f : membrane_.external_force()) f.setZero();
     contacts_.apply(p, membrane_, after_drift ? dt_ : 0.0);

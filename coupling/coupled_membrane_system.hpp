@@ -1,8 +1,8 @@
 #pragma once
 // One time loop for the DEM particles and the FEM membrane nodes, with the same step:
-//   membrane half kick + drift; DEM half kick + drift; forces (the DEM force hook adds the
-//   sphere-membrane contacts to both sides, then the membrane loads and its internal
-//   forces); DEM and membrane second half kicks.
+//   membrane half kick + drift; DEM half kick + drift; forces (the DEM force contributor
+//   "membrane contacts" adds the sphere-membrane contacts to both sides, then the membrane
+//   loads and its internal forces); DEM and membrane second half kicks.
 // The stable step is the smallest of the DEM estimate, the membrane elements' estimate and
 // the sphere-membrane contact estimate.
 #include <cstdint>
@@ -30,7 +30,9 @@ class CoupledMembraneSystem {
   // follower pressure), added to membrane.external_force().
   using MembraneLoads = std::function<void(fem::ExplicitMembrane& membrane)>;
 
-  // Installs the DEM force hook; keeps references (all three must outlive this object).
+  // Registers the DEM force contributor "membrane contacts" (removed with this object; a
+  // second coupling on the same DemSystem throws); keeps references (all three must outlive
+  // this object).
   CoupledMembraneSystem(dem::DemSystem& dem, fem::ExplicitMembrane& membrane, MembraneContacts& contacts);
   CoupledMembraneSystem(const CoupledMembraneSystem&) = delete;
   CoupledMembraneSystem& operator=(const CoupledMembraneSystem&) = delete;
@@ -57,6 +59,7 @@ class CoupledMembraneSystem {
   std::vector<Eigen::Vector3d> contact_reactions_;
   std::int64_t steps_before_ = 0;
   bool started_ = false;
+  dem::ForceRegistration registration_;  // last: removed before the state it captures
 };
 
 // Stable step of a spring of stiffness k between the lightest particle and the lightest

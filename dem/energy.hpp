@@ -13,7 +13,7 @@ struct EnergyBook {
   double dissipated_friction = 0.0;// Coulomb sliding (accumulated)
   double dissipated_local = 0.0;   // Cundall local damping (accumulated)
   double work_gravity = 0.0;       // done on the particles (accumulated)
-  double work_external = 0.0;      // external_force (accumulated; the force hook's work is not counted)
+  double work_external = 0.0;      // external_force (accumulated; force contributors' work is not counted)
   double work_walls = 0.0;         // done by moving walls on the particles (accumulated)
 
   double kinetic() const { return kinetic_translation + kinetic_rotation; }

@@ -6,7 +6,8 @@
 //   1. v += dt/2 F/m, w += dt/2 T/I (free dofs), fixed dofs take their prescribed velocity;
 //      x += dt v; walls move (prescribed velocity or servo speed of the previous step)
 //   2. neighbour list rebuilt if some particle moved more than skin/2 since the last build
-//   3. F, T = pair contacts, walls, gravity, external_force/torque, bonds, then the force hook
+//   3. F, T = pair contacts, walls, gravity, external_force/torque, bonds, then the force
+//      contributors in their order (see add_force_contributor)
 //   4. local damping (kept in F, T); v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
 // Forces are reduced in a fixed order: the same case and thread count give bitwise
 // identical trajectories (systems under 2048 particles always run on one thread).
@@ -17,20 +18,22 @@
 //
 // Sources: system_setup.cpp (constructors, materials, contact table, particles, bonds, walls),
 // system_neighbours.cpp (bond exclusions, list build, critical step estimate),
-// system_forces.cpp (pair rows, wall contacts, bonds, force hook, evaluate),
+// system_forces.cpp (pair rows, wall contacts, bonds, force contributors, evaluate),
 // system_step.cpp (velocity Verlet first half, step, run), system_measures.cpp (contacts,
 // bonds, energies, momenta), system_state.cpp (get_state, put_state); system_kernels.hpp
 // holds the inline kick and reduction blocks they share.
 #include <array>
 #include <cstdint>
-#include <functional>
+#include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "dem/checkpoint.hpp"
 #include "dem/contact_bond.hpp"
 #include "dem/contact_linear.hpp"
 #include "dem/energy.hpp"
+#include "dem/force_contributors.hpp"
 #include "dem/material.hpp"
 #include "dem/neighbour_grid.hpp"
 #include "dem/particles.hpp"
@@ -60,12 +63,13 @@ struct BondView {
 
 class DemSystem {
  public:
-  // Called every step after contact, bond, wall, gravity and external forces, before
-  // damping and the velocity update; may add to p.force / p.torque (e.g. Eq. 27 pressure).
-  using ForceHook = std::function<void(Particles& p, double time)>;
-
   explicit DemSystem(const DemConfig& config = {});
   explicit DemSystem(const DemState& state);
+  // Movable (force contributors follow the move); not copyable: a copy would share them.
+  DemSystem(DemSystem&&) = default;
+  DemSystem& operator=(DemSystem&&) = default;
+  DemSystem(const DemSystem&) = delete;
+  DemSystem& operator=(const DemSystem&) = delete;
 
   // ---- set-up (any of these invalidates the neighbour list; history is kept)
   int add_material(const Material& m);                  // validated; returns its id
@@ -81,9 +85,20 @@ class DemSystem {
   void add_bonds(std::span<const std::array<int, 2>> edges, int bond_params);
   int add_plane_wall(const PlaneWall& w);               // validated; returns plane id
   int add_cylinder_wall(const CylinderWall& w);         // validated; returns cylinder id
-  void set_force_hook(ForceHook hook) { hook_ = std::move(hook); }
   // Call after moving particles or changing radii/masses/materials through particles().
   void invalidate_neighbours() { list_valid_ = false; }
+
+  // ---- force contributors (force_contributors.hpp)
+  // Called at every force evaluation after pair contacts, walls, gravity, external loads and
+  // bonds, before damping and the velocity update; each may add to p.force / p.torque.
+  // Order: ascending `order`, then registration order. A name already registered throws
+  // flexmem::Error naming it. The contributor stays while the returned registration lives;
+  // a change takes effect at the next force evaluation (the half kick that follows uses the
+  // last one). Registrations follow a moved DemSystem and turn inert when it is destroyed.
+  // With none registered and no bonds, damping and the second half kick stay fused into the
+  // force sweep.
+  [[nodiscard]] ForceRegistration add_force_contributor(std::string name, ForceContributor contributor, int order = 0);
+  std::vector<std::string> force_contributor_names() const;  // in call order
 
   // ---- access
   Particles& particles() { return p_; }
@@ -168,7 +183,8 @@ class DemSystem {
   std::vector<PlaneWall> planes_;
   std::vector<CylinderWall> cylinders_;
   std::vector<WallLoad> plane_loads_, cylinder_loads_;
-  ForceHook hook_;
+  std::shared_ptr<ForceContributors> contributors_;  // created by the first registration
+  bool has_contributors() const { return contributors_ && !contributors_->empty(); }
 
   // neighbour list and per-entry data
   NeighbourList list_;

@@ -275,7 +275,7 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
     }
   }
   if (!bonds_.empty()) bond_forces(dt, update);
-  if (hook_) hook_(p_, time_);
+  if (has_contributors()) contributors_->call(p_, time_);
   // Wall loads: block partial sums in block order.
   for (int k = 0; k < W; ++k) {
     WallLoad L;

@@ -1,12 +1,15 @@
-// DemSystem set-up: configuration checks, materials, contact table, particles, bonds, walls.
+// DemSystem set-up: configuration checks, materials, contact table, particles, bonds, walls,
+// force contributors.
 #include "dem/system.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "core/validate_value.hpp"
 #include "dem/system_kernels.hpp"
@@ -150,6 +153,15 @@ int DemSystem::add_cylinder_wall(const CylinderWall& w) {
   wall_shear_.emplace_back(p_.size(), Vec3::Zero());
   list_valid_ = false;
   return static_cast<int>(cylinders_.size()) - 1;
+}
+
+ForceRegistration DemSystem::add_force_contributor(std::string name, ForceContributor contributor, int order) {
+  if (!contributors_) contributors_ = std::make_shared<ForceContributors>();
+  return contributors_->add(std::move(name), std::move(contributor), order);
+}
+
+std::vector<std::string> DemSystem::force_contributor_names() const {
+  return contributors_ ? contributors_->names() : std::vector<std::string>{};
 }
 
 }  // namespace flexmem::dem

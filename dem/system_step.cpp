@@ -119,7 +119,7 @@ void DemSystem::step(double dt) {
     build_list_from(p_.position);
     check_time_step(dt);
   }
-  const bool fuse = bonds_.empty() && !hook_;
+  const bool fuse = bonds_.empty() && !has_contributors();
   if (track)
     evaluate<true>(dt, true, zeroed, fuse);
   else

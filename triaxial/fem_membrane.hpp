@@ -26,7 +26,7 @@ struct FemMembraneCheckpoint {
 
 class TriaxialFemMembrane {
  public:
-  // Keeps a reference to `dem` and installs its force hook.
+  // Keeps a reference to `dem` and registers its force contributor "membrane contacts".
   TriaxialFemMembrane(dem::DemSystem& dem, const meshes::SurfaceMesh& reference, const fem::ExplicitMembraneParams& params,
                       const coupling::MembraneContactParams& contact, double max_particle_radius);
   TriaxialFemMembrane(const TriaxialFemMembrane&) = delete;

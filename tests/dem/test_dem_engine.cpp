@@ -128,7 +128,7 @@ TEST_CASE("radial fixity keeps the radius, prescribed velocity is followed exact
   sys.particles().fixity[a] = fix_radial;
   sys.particles().fixity[b] = fix_translation;
   sys.particles().prescribed_velocity[b] = {0, 0, 0.25};
-  sys.set_force_hook([a](Particles& p, double) {  // radial push every step: resisted
+  const ForceRegistration push = sys.add_force_contributor("radial push", [a](Particles& p, double) {  // resisted
     const Vec3 er = Vec3(p.position[a].x(), p.position[a].y(), 0).normalized();
     p.force[a] += 1e-3 * er;
   });

@@ -1,0 +1,74 @@
+#pragma once
+// Named extra forces of a DemSystem (e.g. the sphere-membrane contacts of the FEM coupling),
+// called at every force evaluation after pair contacts, walls, gravity, external loads and
+// bonds, before damping and the velocity update.
+//
+// Order: ascending `order`, then registration order (ties keep the order of registration).
+// Names are unique while registered: registering a taken name throws flexmem::Error naming
+// it. A ForceRegistration keeps its contributor registered; destroying or reset() removes it.
+// The registry is shared: the registration stays valid when its DemSystem is moved (it
+// follows the registry to the new owner) and becomes inert when the DemSystem is destroyed.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/particles.hpp"
+
+namespace flexmem::dem {
+
+// Adds to p.force / p.torque at the current state; time = the DEM time, s.
+using ForceContributor = std::function<void(Particles& p, double time)>;
+
+class ForceContributors;
+
+// Move-only: exactly one owner removes the contributor.
+class ForceRegistration {
+ public:
+  ForceRegistration() = default;
+  ForceRegistration(ForceRegistration&& other) noexcept;
+  ForceRegistration& operator=(ForceRegistration&& other) noexcept;
+  ForceRegistration(const ForceRegistration&) = delete;
+  ForceRegistration& operator=(const ForceRegistration&) = delete;
+  ~ForceRegistration() { reset(); }
+
+  void reset() noexcept;  // removes the contributor now; nothing when empty or the system is gone
+  bool active() const;    // registered with a living registry
+
+ private:
+  friend class ForceContributors;
+  ForceRegistration(std::weak_ptr<ForceContributors> registry, std::uint64_t id)
+      : registry_(std::move(registry)), id_(id) {}
+  std::weak_ptr<ForceContributors> registry_;
+  std::uint64_t id_ = 0;
+};
+
+class ForceContributors : public std::enable_shared_from_this<ForceContributors> {
+ public:
+  // Held by a std::shared_ptr (registrations refer to it weakly). Throws flexmem::Error for
+  // an empty name, a taken name, an empty function, or a call from inside a contributor.
+  [[nodiscard]] ForceRegistration add(std::string name, ForceContributor contributor, int order);
+  // Calls every contributor in order; one removed meanwhile is skipped.
+  void call(Particles& p, double time);
+  bool empty() const { return entries_.empty(); }
+  std::vector<std::string> names() const;  // in call order
+
+ private:
+  friend class ForceRegistration;
+  struct Entry {
+    std::string name;
+    int order = 0;
+    std::uint64_t id = 0;  // registration sequence: ties in order keep it
+    ForceContributor contributor;
+    bool removed = false;  // removed during call(): skipped, erased when the call ends
+  };
+  bool contains(std::uint64_t id) const;
+  void remove(std::uint64_t id) noexcept;
+  std::vector<Entry> entries_;  // sorted by (order, id)
+  std::uint64_t next_id_ = 1;
+  bool calling_ = false;
+  bool removed_while_calling_ = false;
+};
+
+}  // namespace flexmem::dem
