@@ -1,12 +1,11 @@
 #include "dem/bond_network_stiffness.hpp"
 
 #include <Eigen/Geometry>
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "linalg/block_sparse.hpp"
 
 namespace flexmem::dem {
 namespace {
@@ -58,54 +57,11 @@ void bond_operators(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, Eigen:
 Eigen::SparseMatrix<double> bond_network_stiffness(const meshes::SurfaceMesh& mesh, const BondNetworkParameters& p,
                                                    const std::vector<Eigen::Matrix3d>& frames) {
   check(mesh, p, frames.size());
-  const int b = ball_dofs_per_node;
-  // Compressed column storage with 6 x 6 blocks on the edge graph (see fem/block_sparse.hpp
-  // for the same layout; dem may not include fem).
-  const std::vector<meshes::Edge> edges = meshes::unique_edges(mesh);
-  std::vector<std::vector<int>> cols(mesh.nodes.size());
-  for (const meshes::Edge& e : edges) {
-    cols[e.nodes[0]].push_back(e.nodes[1]);
-    cols[e.nodes[1]].push_back(e.nodes[0]);
-  }
-  for (auto& c : cols) std::sort(c.begin(), c.end());
-  std::vector<long long> base(cols.size() + 1, 0);
-  for (std::size_t j = 0; j < cols.size(); ++j) {
-    cols[j].insert(std::lower_bound(cols[j].begin(), cols[j].end(), static_cast<int>(j)), static_cast<int>(j));
-    base[j + 1] = base[j] + static_cast<long long>(b * b) * static_cast<long long>(cols[j].size());
-  }
-  if (base.back() > std::numeric_limits<int>::max()) throw Error("ball network too large for 32-bit indices");
-  // The pattern is written straight into the matrix and the values accumulate in place.
-  const int n = static_cast<int>(cols.size()) * b;
-  Eigen::SparseMatrix<double> K(n, n);
-  K.resizeNonZeros(static_cast<Eigen::Index>(base.back()));
-  {
-    int* outer = K.outerIndexPtr();
-    int* inner = K.innerIndexPtr();
-    for (std::size_t j = 0; j < cols.size(); ++j) {
-      const int m = static_cast<int>(cols[j].size());
-      for (int c = 0; c < b; ++c) {
-        const long long start = base[j] + static_cast<long long>(c) * m * b;
-        outer[j * b + c] = static_cast<int>(start);
-        for (int q = 0; q < m; ++q)
-          for (int r = 0; r < b; ++r) inner[start + q * b + r] = cols[j][q] * b + r;
-      }
-    }
-    outer[n] = static_cast<int>(base.back());
-  }
-  double* values = K.valuePtr();
-  std::fill(values, values + base.back(), 0.0);
-  auto add = [&](int i, int j, const Eigen::Matrix<double, 6, 6>& M) {
-    const auto& col = cols[j];
-    const long long pos = std::lower_bound(col.begin(), col.end(), i) - col.begin();
-    const long long m = static_cast<long long>(col.size());
-    for (int c = 0; c < b; ++c) {
-      double* v = values + base[j] + c * m * b + pos * b;
-      for (int r = 0; r < b; ++r) v[r] += M(r, c);
-    }
-  };
+  // 6 x 6 blocks on the edge graph, assembled straight into compressed storage.
+  linalg::BlockSparseBuilder K(meshes::node_adjacency(mesh), ball_dofs_per_node);
   Eigen::Matrix<double, 1, 12> Gn;
   Eigen::Matrix<double, 3, 12> Gs;
-  for (const meshes::Edge& e : edges) {
+  for (const meshes::Edge& e : meshes::unique_edges(mesh)) {
     const int i = e.nodes[0], j = e.nodes[1];
     const double factor = e.on_boundary() ? p.boundary_bond_factor : 1.0;
     bond_operators(mesh.nodes[i], mesh.nodes[j], Gn, Gs);
@@ -117,12 +73,12 @@ Eigen::SparseMatrix<double> bond_network_stiffness(const meshes::SurfaceMesh& me
       Gs.block<3, 3>(0, 6 + 3 * k) = Gs.block<3, 3>(0, 6 + 3 * k) * frames[j];
     }
     const Matrix12 k = factor * (p.normal_stiffness * Gn.transpose() * Gn + p.shear_stiffness * Gs.transpose() * Gs);
-    add(i, i, k.block<6, 6>(0, 0));
-    add(j, i, k.block<6, 6>(6, 0));
-    add(i, j, k.block<6, 6>(0, 6));
-    add(j, j, k.block<6, 6>(6, 6));
+    K.add(i, i, k.block<6, 6>(0, 0));
+    K.add(j, i, k.block<6, 6>(6, 0));
+    K.add(i, j, k.block<6, 6>(0, 6));
+    K.add(j, j, k.block<6, 6>(6, 6));
   }
-  return K;
+  return K.build();
 }
 
 double bond_network_energy(const meshes::SurfaceMesh& mesh, const BondNetworkParameters& p,
