@@ -43,8 +43,8 @@ ForceRegistration ForceContributors::add(std::string name, ForceContributor cont
   if (weak_from_this().expired()) throw Error("force contributors: the registry must be held by a std::shared_ptr");
   const std::uint64_t id = next_id_++;
   // After every entry of a lower or equal order: equal orders keep registration order.
-  const auto at = std::upper_bound(entries_.begin(), entries_.end(), order,
-                                   [](int o, const Entry& e) { return o < e.order; });
+  const auto at =
+      std::upper_bound(entries_.begin(), entries_.end(), order, [](int o, const Entry& e) { return o < e.order; });
   entries_.insert(at, Entry{std::move(name), order, id, std::move(contributor), false});
   return ForceRegistration(weak_from_this(), id);
 }
@@ -72,8 +72,7 @@ std::vector<std::string> ForceContributors::names() const {
 }
 
 bool ForceContributors::contains(std::uint64_t id) const {
-  return std::any_of(entries_.begin(), entries_.end(),
-                     [id](const Entry& e) { return e.id == id && !e.removed; });
+  return std::any_of(entries_.begin(), entries_.end(), [id](const Entry& e) { return e.id == id && !e.removed; });
 }
 
 void ForceContributors::remove(std::uint64_t id) noexcept {

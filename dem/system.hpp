@@ -94,7 +94,8 @@ class DemSystem {
   // Order: ascending `order`, then registration order. A name already registered throws
   // flexmem::Error naming it. The contributor stays while the returned registration lives;
   // a change takes effect at the next force evaluation (the half kick that follows uses the
-  // last one). Registrations follow a moved DemSystem and turn inert when it is destroyed.
+  // last one). Registrations follow a moved DemSystem and turn inert when it is destroyed
+  // or assigned over.
   // With none registered and no bonds, damping and the second half kick stay fused into the
   // force sweep.
   [[nodiscard]] ForceRegistration add_force_contributor(std::string name, ForceContributor contributor, int order = 0);
