@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "dem/membrane_stiffness.hpp"
+#include "triaxial/lateral_boundary.hpp"
 #include "core/error.hpp"
 
 namespace flexmem::triaxial {
@@ -58,7 +59,7 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.run.threads; });
   // [test]
   add("test.boundary", "", {}, "lateral boundary: bonded-ball membrane, FEM membrane on the same mesh, or servo-controlled rigid cylinder",
-      [](TriaxialCase& c) { return &c.test.boundary; }, {"ball", "fem", "rigid"});
+      [](TriaxialCase& c) { return &c.test.boundary; }, lateral_boundary_names());
   add("test.confining_stress", "Pa", open_closed(0, 1e8), "sigma_3: consolidation stress and cell pressure (Table 1)",
       [](TriaxialCase& c) { return &c.test.confining_stress; });
   add("test.platen_speed", "m/s", open_closed(0, 10), "speed of each platen towards the other while shearing (§6.1)",

@@ -25,7 +25,7 @@ struct RunParameters {
 };
 
 struct TestParameters {
-  std::string boundary = "ball";        // "ball" | "rigid"
+  std::string boundary = "ball";        // one of lateral_boundary_names() (lateral_boundary.hpp)
   double confining_stress = 50e3;       // Pa, sigma_3 (Table 1, T1)
   double platen_speed = 0.05;           // m/s, each platen (§6.1)
   double final_axial_strain = 0.16;     // -, Eq. 30 (§6.1)

@@ -1,5 +1,6 @@
 #include "triaxial/checkpoint.hpp"
 
+#include <sstream>
 #include <string>
 
 #include "io/atomic_file.hpp"
@@ -45,94 +46,55 @@ class Reader {
   std::size_t columns_, at_ = 0;
 };
 
+// Format 3: the lateral boundary's state in /boundary (format 2 kept ball and FEM fields in /driver and /fem).
+constexpr const char* checkpoint_format = "flexmem triaxial checkpoint 3";
+
 void write_driver(io::H5File& f, const std::string& g, const TriaxialDriverState& d) {
-  Rows r(30);
-  r << double(static_cast<int>(d.stage)) << double(d.stage_start) << d.dt << double(d.specimen) << double(d.membrane_first)
-    << double(d.membrane_count) << double(d.mat_specimen) << double(d.mat_platen) << double(d.mat_cylinder) << double(d.mat_membrane)
-    << double(d.bottom) << double(d.top) << double(d.cylinder) << d.growth_scale << d.membrane_density_scale << d.membrane_radius
-    << d.membrane_ball_radius << d.H0 << d.V0 << d.V0_radial << d.next_output << double(d.next_snapshot)
-    << d.consolidated_porosity << d.consolidated_coordination << d.specimen_critical_dt;
-  for (int k = 0; k < 5; ++k) r << 0.0;  // reserved
+  const TriaxialCell& c = d.cell;
+  Rows r(19);
+  r << double(static_cast<int>(d.stage)) << double(d.stage_start) << d.dt << double(c.specimen) << double(c.mat_specimen)
+    << double(c.mat_platen) << double(c.mat_cylinder) << double(c.mat_membrane) << double(c.bottom) << double(c.top)
+    << double(c.cylinder) << d.growth_scale << d.H0 << d.V0 << d.V0_radial << d.next_output << double(d.next_snapshot)
+    << d.consolidated_porosity << d.consolidated_coordination;
   r.write(f, g + "/scalars");
   f.write(g + "/final_radius", d.final_radius);
-  std::vector<std::int64_t> band(d.band.begin(), d.band.end());
-  f.write(g + "/band", band);
 }
 
 TriaxialDriverState read_driver(const io::H5File& f, const std::string& g) {
   TriaxialDriverState d;
-  Reader r(f, g + "/scalars", 30);
+  TriaxialCell& c = d.cell;
+  Reader r(f, g + "/scalars", 19);
   d.stage = static_cast<TriaxialStage>(r.next_int());
   d.stage_start = static_cast<std::int64_t>(r.next());
   d.dt = r.next();
-  for (int* x : {&d.specimen, &d.membrane_first, &d.membrane_count, &d.mat_specimen, &d.mat_platen, &d.mat_cylinder,
-                 &d.mat_membrane, &d.bottom, &d.top, &d.cylinder})
+  for (int* x : {&c.specimen, &c.mat_specimen, &c.mat_platen, &c.mat_cylinder, &c.mat_membrane, &c.bottom, &c.top, &c.cylinder})
     *x = r.next_int();
-  for (double* x : {&d.growth_scale, &d.membrane_density_scale, &d.membrane_radius, &d.membrane_ball_radius, &d.H0, &d.V0,
-                    &d.V0_radial, &d.next_output})
-    *x = r.next();
+  for (double* x : {&d.growth_scale, &d.H0, &d.V0, &d.V0_radial, &d.next_output}) *x = r.next();
   d.next_snapshot = r.next_int();
   d.consolidated_porosity = r.next();
   d.consolidated_coordination = r.next();
-  d.specimen_critical_dt = r.next();
   d.final_radius = f.read_doubles(g + "/final_radius");
-  for (std::int64_t b : f.read_int64(g + "/band")) d.band.push_back(static_cast<int>(b));
   return d;
 }
 
-void write_vectors(io::H5File& f, const std::string& path, const std::vector<Eigen::Vector3d>& v) {
-  Rows r(3);
-  for (const auto& x : v) r << x;
-  r.write(f, path);
+// One dataset per table (rows x columns) and their names in the group's "tables" attribute.
+void write_boundary(io::H5File& f, const std::string& g, const BoundaryState& b) {
+  std::string names;
+  for (const auto& [name, t] : b.tables()) {
+    f.write(g + "/" + name, t.values, {t.values.size() / t.columns, t.columns});
+    names += (names.empty() ? "" : ",") + name;
+  }
+  f.write_attribute(g, "tables", names);
 }
 
-std::vector<Eigen::Vector3d> read_vectors(const io::H5File& f, const std::string& path) {
-  Reader r(f, path, 3);
-  std::vector<Eigen::Vector3d> v(r.rows());
-  for (auto& x : v) x = r.vec();
-  return v;
-}
-
-void write_fem(io::H5File& f, const std::string& g, const FemMembraneCheckpoint& c) {
-  write_vectors(f, g + "/reference", c.reference);
-  write_vectors(f, g + "/position", c.membrane.position);
-  write_vectors(f, g + "/velocity", c.membrane.velocity);
-  write_vectors(f, g + "/force", c.membrane.force);
-  write_vectors(f, g + "/prescribed_velocity", c.membrane.prescribed_velocity);
-  std::vector<std::int64_t> axes;
-  for (const auto& a : c.membrane.prescribed)
-    for (bool b : a) axes.push_back(b ? 1 : 0);
-  f.write(g + "/prescribed", axes, {c.membrane.prescribed.size(), 3});
-  write_vectors(f, g + "/bins_built_at", c.contacts.bins_built_at);
-  f.write(g + "/history_particle", std::vector<std::int64_t>(c.contacts.history_particle.begin(), c.contacts.history_particle.end()));
-  write_vectors(f, g + "/history_point", c.contacts.history_point);
-  write_vectors(f, g + "/history_shear", c.contacts.history_shear);
-  write_vectors(f, g + "/contact_reactions", c.coupled.contact_reactions);
-  write_vectors(f, g + "/pressure_forces", c.pressure_forces);
-  f.write_attribute(g, "started", std::int64_t(c.coupled.started ? 1 : 0));
-  f.write_attribute(g, "strain_energy", c.coupled.strain_energy);
-}
-
-FemMembraneCheckpoint read_fem(const io::H5File& f, const std::string& g) {
-  FemMembraneCheckpoint c;
-  c.reference = read_vectors(f, g + "/reference");
-  c.membrane.position = read_vectors(f, g + "/position");
-  c.membrane.velocity = read_vectors(f, g + "/velocity");
-  c.membrane.force = read_vectors(f, g + "/force");
-  c.membrane.prescribed_velocity = read_vectors(f, g + "/prescribed_velocity");
-  const std::vector<std::int64_t> axes = f.read_int64(g + "/prescribed");
-  if (axes.size() != 3 * c.membrane.position.size()) throw Error(f.path() + ": " + g + "/prescribed has a bad shape");
-  c.membrane.prescribed.resize(c.membrane.position.size());
-  for (std::size_t k = 0; k < axes.size(); ++k) c.membrane.prescribed[k / 3][k % 3] = axes[k] != 0;
-  c.contacts.bins_built_at = read_vectors(f, g + "/bins_built_at");
-  for (std::int64_t i : f.read_int64(g + "/history_particle")) c.contacts.history_particle.push_back(static_cast<int>(i));
-  c.contacts.history_point = read_vectors(f, g + "/history_point");
-  c.contacts.history_shear = read_vectors(f, g + "/history_shear");
-  c.coupled.contact_reactions = read_vectors(f, g + "/contact_reactions");
-  c.pressure_forces = read_vectors(f, g + "/pressure_forces");
-  c.coupled.started = f.read_attribute_int64(g, "started") != 0;
-  c.coupled.strain_energy = f.read_attribute_double(g, "strain_energy");
-  return c;
+BoundaryState read_boundary(const io::H5File& f, const std::string& g) {
+  BoundaryState b;
+  std::istringstream names(f.read_attribute_string(g, "tables"));
+  for (std::string name; std::getline(names, name, ',');) {
+    const std::vector<std::uint64_t> shape = f.shape(g + "/" + name);
+    b.put(name, BoundaryState::Table{shape.size() == 2 ? static_cast<std::size_t>(shape[1]) : 1, f.read_doubles(g + "/" + name)});
+  }
+  return b;
 }
 
 }  // namespace
@@ -141,11 +103,11 @@ void write_triaxial_checkpoint(const std::filesystem::path& path, const Triaxial
   const std::filesystem::path tmp = io::temporary_path_for(path);
   {
     io::H5File f = io::H5File::create(tmp.string());
-    f.write_attribute("/", "format", std::string("flexmem triaxial checkpoint 2"));
+    f.write_attribute("/", "format", std::string(checkpoint_format));
     io::write_dem_state(f, "dem", cp.dem);
     write_driver(f, "/driver", cp.driver);
     write_record(f, "/record", cp.record);
-    if (cp.fem) write_fem(f, "/fem", *cp.fem);
+    write_boundary(f, "/boundary", cp.boundary);
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
@@ -154,14 +116,18 @@ void write_triaxial_checkpoint(const std::filesystem::path& path, const Triaxial
 
 TriaxialCheckpoint read_triaxial_checkpoint(const std::filesystem::path& path) {
   const io::H5File f = io::H5File::open_read(path.string());
-  if (f.read_attribute_string("/", "format") != "flexmem triaxial checkpoint 2") {
-    throw Error(path.string() + " is not a flexmem triaxial checkpoint (format attribute)");
+  const std::string format = f.read_attribute_string("/", "format");
+  if (format != checkpoint_format) {
+    const bool older = format.rfind("flexmem triaxial checkpoint ", 0) == 0;
+    throw Error(path.string() + (older ? " is a checkpoint of format '" + format + "' (an earlier flexmem); this version reads '" +
+                                             std::string(checkpoint_format) + "': rerun the case, or resume it with that version"
+                                       : std::string(" is not a flexmem triaxial checkpoint (format attribute)")));
   }
   TriaxialCheckpoint cp;
   cp.dem = io::read_dem_state(f, "dem");
   cp.driver = read_driver(f, "/driver");
   cp.record = read_record(f, "/record");
-  if (f.exists("/fem")) cp.fem = read_fem(f, "/fem");
+  cp.boundary = read_boundary(f, "/boundary");
   return cp;
 }
 

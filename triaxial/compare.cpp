@@ -49,10 +49,13 @@ void require_finished(const TriaxialSummary& s, const std::filesystem::path& dir
 }  // namespace
 
 std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const CompareOptions& options) {
-  if (options.boundaries.empty()) throw Error("--boundaries: give at least one of rigid, ball, fem");
+  const std::vector<std::string>& known = lateral_boundary_names();
+  std::string allowed;
+  for (const std::string& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
+  if (options.boundaries.empty()) throw Error("--boundaries: give at least one of " + allowed);
   for (const std::string& b : options.boundaries) {
-    if (b != "rigid" && b != "ball" && b != "fem")
-      throw Error("--boundaries: '" + b + "' is not a boundary; allowed: rigid, ball, fem");
+    if (std::find(known.begin(), known.end(), b) == known.end())
+      throw Error("--boundaries: '" + b + "' is not a boundary; allowed: " + allowed);
     if (std::count(options.boundaries.begin(), options.boundaries.end(), b) > 1)
       throw Error("--boundaries: '" + b + "' is given twice");
   }

@@ -10,13 +10,14 @@
 
 #include "triaxial/triaxial.hpp"
 #include "triaxial/case.hpp"
+#include "triaxial/lateral_boundary.hpp"
 #include "triaxial/output.hpp"
 
 namespace flexmem::triaxial {
 
 struct CompareOptions {
   std::filesystem::path out_dir = "compare-out";
-  std::vector<std::string> boundaries = {"rigid", "ball", "fem"};
+  std::vector<std::string> boundaries = lateral_boundary_names();  // every boundary
   bool quiet = false;
 };
 

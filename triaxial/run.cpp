@@ -1,4 +1,4 @@
-// The stage loop, shearing, the time step, checkpoints, progress and the run summary.
+// Construction, the stage loop, restore, checkpoints, progress and the run summary.
 #include "triaxial/run.hpp"
 
 #include <algorithm>
@@ -13,8 +13,6 @@
 namespace flexmem::triaxial {
 
 using namespace triaxial_detail;
-using dem::Vec3;
-
 TriaxialRun::TriaxialRun(const TriaxialCase& c, const TriaxialOptions& o) : case_(c), options_(o) {
   validate(case_);
   io::ensure_writable_directory(options_.out_dir);
@@ -50,7 +48,7 @@ TriaxialSummary TriaxialRun::execute() {
   csv_ = std::make_unique<HistoryCsv>(options_.out_dir / "history.csv", record_.history);
   start_time_ = last_checkpoint_ = last_progress_ = Clock::now();
   progress_step_ = origin_step_ = sys_->step_count();
-  stage_builds_ = sys_->neighbour_builds();
+  stage_builds_ = guarded_builds_ = sys_->neighbour_builds();
   stage_clock_ = Clock::now();
   progress_strain_ = 0.0;
   try {
@@ -91,111 +89,16 @@ void TriaxialRun::restore(TriaxialCheckpoint cp) {
   record_ = std::move(cp.record);
   st_ = cp.driver;
   sys_ = std::make_unique<dem::DemSystem>(cp.dem);
-  if (cp.fem) {
-    meshes::SurfaceMesh mesh;
-    mesh.nodes = cp.fem->reference;
-    mesh.triangles = record_.membrane_triangles;
-    fem_ = std::make_unique<TriaxialFemMembrane>(*sys_, mesh, fem_params(st_.membrane_density_scale), fem_contact_params(),
-                                                 case_.specimen.radius_max);
-    fem_->restore(*cp.fem);
-  }
-}
-
-void TriaxialRun::advance() {
-  if (fem_) {
-    fem_->step(st_.dt);
+  if (boundary_installed(st_.stage)) {
+    boundary_ = make_lateral_boundary(boundary_context());
+    boundary_->restore(cp.boundary);
   } else {
-    sys_->step(st_.dt);
+    boundary_ = make_consolidation_cell(boundary_context());
   }
 }
 
-// Time step = fraction x the engine's critical estimate (or the fixed run.timestep, checked).
-void TriaxialRun::choose_time_step(const std::string& why) {
-  const double critical = critical_time_step();
-  if (case_.run.timestep > 0.0) {
-    if (case_.run.timestep > critical) {
-      throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", case_.run.timestep) +
-                  " s is above the stable limit " + fmt("%.6g", critical) + " s (" + why +
-                  "); use a smaller value or 0 (automatic)");
-    }
-    st_.dt = case_.run.timestep;
-  } else {
-    st_.dt = case_.run.timestep_fraction * critical;
-  }
-  note("time step " + fmt("%.4g", st_.dt) + " s = " + fmt("%.3g", st_.dt / critical) + " x critical estimate " +
-       fmt("%.4g", critical) + " s (" + why + ")");
-}
-
-// The engine rejects a step above its estimate, which can fall as contacts form: keep a margin.
-void TriaxialRun::guard_time_step() {
-  const double critical = critical_time_step();
-  if (st_.dt > 0.9 * critical) {
-    if (case_.run.timestep > 0.0) {
-      throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s is above the stable limit: 0.9 x the critical estimate " +
-                  fmt("%.6g", critical) + " s at step " + std::to_string(sys_->step_count()) + "; use a smaller value or 0 (automatic)");
-    }
-    st_.dt = case_.run.timestep_fraction * critical;
-    note("time step lowered to " + fmt("%.4g", st_.dt) + " s at step " + std::to_string(sys_->step_count()));
-  }
-}
-
-void TriaxialRun::begin_shear() {
-  const double v = case_.test.platen_speed;
-  for (int k : {st_.bottom, st_.top}) sys_->plane_wall(k).servo.enabled = false;
-  sys_->plane_wall(st_.bottom).velocity = Vec3(0, 0, v);
-  sys_->plane_wall(st_.top).velocity = Vec3(0, 0, -v);
-  if (membrane_on()) {
-    const double mid = 0.5 * (bottom_z() + top_z());
-    for (int k : st_.band) move_band_node(k, Vec3(0, 0, membrane_node(k).z() < mid ? v : -v));
-    // No second mass raise here: a paper-size T1 whose membrane mass was raised x2.8 at this point blew
-    // up twice while shearing (4-6 % strain); the default case without it did not.
-  } else {
-    update_wall_geometry();  // rigid: the cylinder servo keeps sigma_3 (it never stopped)
-  }
-  choose_time_step("shearing");
-  start_stage(TriaxialStage::shear);
-  st_.H0 = top_z() - bottom_z();
-  const Volumes vol = volumes();
-  st_.V0 = vol.divergence;
-  st_.V0_radial = vol.radial;
-  st_.next_output = 0.0;
-  st_.next_snapshot = 0;
-}
-
-bool TriaxialRun::shear() {
-  const double final_strain = case_.test.final_axial_strain;
-  std::vector<double> snaps = case_.output.snapshot_strains;
-  std::sort(snaps.begin(), snaps.end());
-  for (;;) {
-    if (!poll()) return false;
-    const std::int64_t s = sys_->step_count() - st_.stage_start;
-    if (membrane_on() && s % update_interval == 0) capture_by_platens();
-    if (pressure_active()) update_pressure(s);
-    if (!membrane_on() && s % case_.consolidation.check_interval == 0) update_wall_geometry();
-    const double strain = triaxial::axial_strain(st_.H0, top_z() - bottom_z());
-    const bool last = strain >= final_strain;
-    const bool output = strain >= st_.next_output - 1e-12 || last;
-    const bool snapshot = st_.next_snapshot < static_cast<int>(snaps.size()) && strain >= snaps[st_.next_snapshot] - 1e-12;
-    if (output || snapshot) {
-      if (!membrane_on()) update_wall_geometry();
-      const HistoryRow row = measure();
-      if (output) {
-        add_row(row);
-        while (st_.next_output <= strain + 1e-12) st_.next_output += case_.output.strain_interval;
-      }
-      while (st_.next_snapshot < static_cast<int>(snaps.size()) && strain >= snaps[st_.next_snapshot] - 1e-12) {
-        record_.snapshots.push_back(take_snapshot(strain));
-        ++st_.next_snapshot;
-      }
-      if (snapshot) write_triaxial_files(options_.out_dir, record_);
-      check_escape();
-      guard_time_step();
-    }
-    if (last) break;
-    advance();
-  }
-  start_stage(TriaxialStage::done);
-  return true;
+BoundaryContext TriaxialRun::boundary_context() {
+  return {*sys_, case_, st_.cell, [this](const std::string& line) { note(line); }};
 }
 
 void TriaxialRun::start_stage(TriaxialStage s) {
@@ -258,8 +161,7 @@ void TriaxialRun::progress() {
 }
 
 void TriaxialRun::checkpoint() {
-  TriaxialCheckpoint cp{sys_->get_state(), st_, record_, std::nullopt};
-  if (fem_) cp.fem = fem_->checkpoint();
+  TriaxialCheckpoint cp{sys_->get_state(), st_, record_, boundary_->save()};
   write_triaxial_checkpoint(options_.out_dir / checkpoint_file_name, cp);
   last_checkpoint_ = Clock::now();
 }
@@ -277,8 +179,8 @@ TriaxialSummary TriaxialRun::summary(bool finished) const {
   s.finished = finished;
   s.stage = stage_name(st_.stage);
   s.steps = sys_->step_count();
-  s.particles = st_.specimen;
-  s.membrane_balls = st_.membrane_count;
+  s.particles = st_.cell.specimen;
+  s.membrane_balls = static_cast<std::int64_t>(boundary_->membrane_positions().size());
   s.time_step = st_.dt;
   s.wall_seconds = seconds_since(start_time_);
   const std::int64_t steps_here = sys_->step_count() - (origin_step_ >= 0 ? origin_step_ : sys_->step_count());

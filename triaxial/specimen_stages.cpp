@@ -1,4 +1,5 @@
-// The specimen: placement at reduced radii, radius expansion, servo consolidation to sigma_3.
+// The specimen: placement at reduced radii, radius expansion, servo consolidation to sigma_3 in the
+// rigid cell, then its lateral boundary.
 #include "triaxial/run.hpp"
 
 #include <algorithm>
@@ -22,13 +23,14 @@ void TriaxialRun::start_fresh() {
   dem::Material grain;
   grain.density = s.density;
   grain.local_damping = s.local_damping;
-  st_.mat_specimen = sys_->add_material(grain);
-  st_.mat_platen = sys_->add_material(dem::Material{});
-  st_.mat_cylinder = sys_->add_material(dem::Material{});
+  TriaxialCell& cell = st_.cell;
+  cell.mat_specimen = sys_->add_material(grain);
+  cell.mat_platen = sys_->add_material(dem::Material{});
+  cell.mat_cylinder = sys_->add_material(dem::Material{});
   set_specimen_friction(s.consolidation_friction);
-  sys_->set_contact(st_.mat_platen, st_.mat_specimen, wall_contact(case_.walls.platen_friction));
-  sys_->set_contact(st_.mat_cylinder, st_.mat_specimen, wall_contact(case_.walls.cylinder_friction));
-  add_membrane_material();  // for every boundary, so one consolidated specimen serves all (flexmem compare)
+  sys_->set_contact(cell.mat_platen, cell.mat_specimen, wall_contact(case_.walls.platen_friction));
+  sys_->set_contact(cell.mat_cylinder, cell.mat_specimen, wall_contact(case_.walls.cylinder_friction));
+  cell.mat_membrane = add_membrane_material(*sys_, case_, cell);
 
   // Random sequential addition at reduced radii (solid fraction <= 0.25), then radius expansion.
   triaxial::SeededRandom rng(static_cast<std::uint64_t>(case_.run.seed));
@@ -39,23 +41,24 @@ void TriaxialRun::start_fresh() {
   std::vector<double> placed(st_.final_radius);
   for (double& r : placed) r *= st_.growth_scale;
   const auto x = triaxial::place_in_cylinder(placed, wall_radius, 0.0, s.height, rng);
-  for (int i = 0; i < n; ++i) sys_->add_particle(x[i], placed[i], st_.mat_specimen);
-  st_.specimen = n;
+  for (int i = 0; i < n; ++i) sys_->add_particle(x[i], placed[i], cell.mat_specimen);
+  cell.specimen = n;
 
   dem::PlaneWall bottom, top;
   bottom.point = Vec3::Zero();
   bottom.normal = Vec3::UnitZ();
   top.point = Vec3(0, 0, s.height);
   top.normal = -Vec3::UnitZ();
-  bottom.material = top.material = st_.mat_platen;
+  bottom.material = top.material = cell.mat_platen;
   bottom.area = top.area = M_PI * wall_radius * wall_radius;
-  st_.bottom = sys_->add_plane_wall(bottom);
-  st_.top = sys_->add_plane_wall(top);
+  cell.bottom = sys_->add_plane_wall(bottom);
+  cell.top = sys_->add_plane_wall(top);
   dem::CylinderWall cylinder;
   cylinder.radius = wall_radius;
   cylinder.height = s.height;
-  cylinder.material = st_.mat_cylinder;
-  st_.cylinder = sys_->add_cylinder_wall(cylinder);
+  cylinder.material = cell.mat_cylinder;
+  cell.cylinder = sys_->add_cylinder_wall(cylinder);
+  boundary_ = make_consolidation_cell(boundary_context());
 
   // Generation time step from the smallest placed sphere with a bound of 16 springs per dof.
   const double m = 4.0 / 3.0 * M_PI * std::pow(s.radius_min * st_.growth_scale, 3) * s.density;
@@ -99,7 +102,7 @@ bool TriaxialRun::generate() {
 void TriaxialRun::set_growth(double fraction) {
   dem::Particles& p = sys_->particles();
   const double scale = st_.growth_scale + (1.0 - st_.growth_scale) * fraction;
-  for (int i = 0; i < st_.specimen; ++i) {
+  for (int i = 0; i < st_.cell.specimen; ++i) {
     const double r = st_.final_radius[i] * scale;
     if (r == p.radius[i]) continue;
     p.radius[i] = r;
@@ -110,12 +113,12 @@ void TriaxialRun::set_growth(double fraction) {
 }
 
 void TriaxialRun::begin_consolidation() {
-  for (int k : {st_.bottom, st_.top}) {
+  for (int k : {st_.cell.bottom, st_.cell.top}) {
     dem::PlaneWall& w = sys_->plane_wall(k);
     w.servo = servo();
   }
-  sys_->cylinder_wall(st_.cylinder).servo = servo();
-  update_wall_geometry();
+  sys_->cylinder_wall(st_.cell.cylinder).servo = servo();
+  update_wall_geometry(*sys_, st_.cell);
   choose_time_step("specimen at full size");
   start_stage(TriaxialStage::consolidate);
 }
@@ -129,21 +132,13 @@ dem::Servo TriaxialRun::servo() const {
   return s;
 }
 
-// Platen areas follow the cylinder radius, the cylinder's contact height the platen distance.
-void TriaxialRun::update_wall_geometry() {
-  const double area = M_PI * wall_radius() * wall_radius();
-  sys_->plane_wall(st_.bottom).area = area;
-  sys_->plane_wall(st_.top).area = area;
-  sys_->cylinder_wall(st_.cylinder).height = top_z() - bottom_z();
-}
-
 bool TriaxialRun::consolidate() {
   const auto& cc = case_.consolidation;
   for (;;) {
     if (!poll()) return false;
     const std::int64_t s = sys_->step_count() - st_.stage_start;
     if (s % cc.check_interval == 0) {
-      update_wall_geometry();
+      update_wall_geometry(*sys_, st_.cell);
       guard_time_step();
       const HistoryRow row = measure();
       add_row(row);
@@ -171,7 +166,7 @@ bool TriaxialRun::consolidate() {
     advance();
   }
   // Walls stop where they are; the specimen keeps its stress state.
-  for (int k : {st_.bottom, st_.top}) {
+  for (int k : {st_.cell.bottom, st_.cell.top}) {
     sys_->plane_wall(k).servo.enabled = false;
     sys_->plane_wall(k).velocity.setZero();
   }
@@ -182,15 +177,17 @@ bool TriaxialRun::consolidate() {
 // The consolidated specimen (checkpointed) gets its lateral boundary for the rest of the test.
 bool TriaxialRun::start_boundary() {
   set_specimen_friction(case_.specimen.friction);
-  if (ball()) {
-    install_membrane();
-    start_stage(TriaxialStage::install);
-  } else if (fem()) {
-    install_fem_membrane();
-    start_stage(TriaxialStage::install);
-  } else {
+  boundary_ = make_lateral_boundary(boundary_context());
+  const Installation in = boundary_->install();
+  record_.membrane_triangles = in.triangles;
+  record_.membrane_ball_radius = in.ball_radius;
+  if (!in.settles) {
     begin_shear();
+    return true;
   }
+  choose_time_step(in.time_step_reason);
+  note(in.description);
+  start_stage(TriaxialStage::install);
   return true;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The drained triaxial test (paper §5.1) with a bonded-ball membrane, an FEM
-// membrane on the same mesh (coupling/triaxial_fem_membrane) or a servo-controlled rigid
-// cylinder as the lateral boundary:
+// membrane on the same mesh or a servo-controlled rigid cylinder as the lateral boundary
+// (triaxial/boundaries/, behind triaxial/lateral_boundary.hpp):
 //   generate   spheres placed at reduced size in the rigid cylinder, radii grown to full size
 //   consolidate servo platens and cylinder to sigma_3 (stress tolerance + unbalanced force)
 //   consolidated checkpoint of the specimen; the boundary is chosen from here on

@@ -72,7 +72,7 @@ TEST_CASE("triaxial case: out-of-range and wrongly typed values", "[triaxial_cas
   e = error_of("[specimen]\nparticle_count = 1.5\n");
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("must be an integer"));
   e = error_of("[test]\nboundary = \"shell\"\n");
-  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("\"ball\", \"fem\", \"rigid\""));
+  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("\"rigid\", \"ball\", \"fem\""));
   e = error_of("[output]\nsnapshot_strains = [0.0, 0.1, 0.9]\n");
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("0.9"));
   e = error_of("[membrane]\nauto_density = 1\n");

@@ -1,0 +1,180 @@
+#include "triaxial/boundaries/ball_membrane.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "dem/membrane_stiffness.hpp"
+#include "meshes/hex_cylinder.hpp"
+#include "triaxial/run_detail.hpp"
+
+namespace flexmem::triaxial {
+
+using dem::Vec3;
+using triaxial_detail::fmt;
+
+Installation BallMembrane::install() {
+  const TriaxialCase& c = ctx_.c;
+  const MembraneParameters& mp = c.membrane;
+  dem::DemSystem& d = ctx_.dem;
+  remove_cylinder_wall();
+
+  // Hex membrane at R_wall + gap r, its platen rings on the platens, extending beyond them.
+  const double r_req = membrane_ball_radius(c);  // from the nominal geometry (case file)
+  meshes::CylinderSpec spec;
+  spec.radius = wall_radius(d, ctx_.cell) + mp.gap * r_req;
+  spec.height = top() - bottom();
+  spec.ball_radius = r_req;
+  spec.extension = mp.extension;
+  const meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
+  membrane_radius_ = hex.radius;
+  ball_radius_ = hex.ball_radius;
+  triangles_ = hex.mesh.triangles;
+  if (hex.ball_radius >= c.specimen.radius_min) {
+    throw Error(where(c, "membrane.ratio") + "membrane ball radius " + fmt("%.4g", hex.ball_radius) +
+                " m is not smaller than the specimen particles (radius_min " + fmt("%.4g", c.specimen.radius_min) + " m)");
+  }
+
+  // Eq. 25 bond stiffnesses; the membrane's mass is scaled so it does not limit the time step (§3.3.2).
+  dem::BondParams bond;
+  bond.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+  bond.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+  bond.normal_damping_ratio = bond.shear_damping_ratio = mp.damping_ratio;
+  const double dt_specimen = d.critical_time_step();
+  const double m = 4.0 / 3.0 * M_PI * std::pow(hex.ball_radius, 3) * mp.density;
+  // Bound of a membrane ball's diagonal stiffness: six bonds and three specimen contacts.
+  const double kt = 6.0 * std::max(bond.normal_stiffness, bond.shear_stiffness) +
+                    3.0 * std::max(mp.contact_normal_stiffness, mp.contact_shear_stiffness);
+  const double kr = 6.0 * bond.shear_stiffness + 3.0 * mp.contact_shear_stiffness;
+  double scale = 1.0;
+  if (mp.auto_density) {
+    scale = std::max(scale, dt_specimen * dt_specimen * kt / (2.0 * m));
+    if (kr > 0.0) scale = std::max(scale, dt_specimen * dt_specimen * kr / (0.8 * m));
+  }
+
+  // Added through the state, not add_particle: the engine keeps contact shear history across a
+  // list rebuild only when the particle count is unchanged, and the consolidated specimen needs it.
+  dem::DemState state = d.get_state();
+  first_ = state.particles.size();
+  count_ = static_cast<int>(hex.mesh.nodes.size());
+  const Vec3 shift(0, 0, bottom());
+  const double mass = m * scale, inertia = 0.4 * mass * hex.ball_radius * hex.ball_radius;
+  for (const auto& x : hex.mesh.nodes) {
+    const int id = state.particles.push_back(x + shift, Vec3::Zero(), Vec3::Zero(), hex.ball_radius, mass, inertia, ctx_.cell.mat_membrane);
+    state.particles.fixity[id] = dem::fix_all;  // fixed while the specimen settles (§5.1)
+  }
+  if (!state.neighbour_reference.empty())
+    for (int k = 0; k < count_; ++k) state.neighbour_reference.push_back(state.particles.position[first_ + k]);
+  state.bond_params.push_back(bond);
+  const int params = static_cast<int>(state.bond_params.size()) - 1;
+  const auto edges = meshes::unique_edges(hex.mesh);
+  for (const auto& e : edges) {
+    dem::Bond b;
+    b.i = first_ + e.nodes[0];
+    b.j = first_ + e.nodes[1];
+    b.params = params;
+    b.rest_length = (state.particles.position[b.i] - state.particles.position[b.j]).norm();
+    state.bonds.push_back(b);
+  }
+  state.forces_current = false;  // the membrane contacts are not in the stored forces
+  d.put_state(state);
+
+  find_bands(membrane_positions());
+  if (mp.auto_density) scale *= raise_membrane_mass(dt_specimen);
+  Installation in;
+  in.settles = true;
+  in.time_step_reason = "with membrane; specimen alone " + fmt("%.4g", dt_specimen) + " s";
+  in.description = "membrane: " + std::to_string(hex.balls_per_ring) + " balls per ring x " +
+                   std::to_string(hex.rows + 2 * hex.extension_rows) + " rows = " + std::to_string(count_) + " balls, r = " +
+                   fmt("%.5g", hex.ball_radius) + " m, R = " + fmt("%.5g", hex.radius) + " m (R/r = " + fmt("%.2f", hex.ratio) +
+                   "), " + std::to_string(edges.size()) + " bonds, Kn = " + fmt("%.5g", bond.normal_stiffness) +
+                   " N/m, Ks = " + fmt("%.5g", bond.shear_stiffness) + " N/m (Eq. 25), mass scale " + fmt("%.4g", scale) +
+                   (mp.auto_density ? " (automatic)" : "") + ", " + std::to_string(band_.size()) + " clamped band balls";
+  in.triangles = triangles_;
+  in.ball_radius = ball_radius_;
+  return in;
+}
+
+double BallMembrane::raise_membrane_mass(double dt_specimen) {
+  dem::DemSystem& d = ctx_.dem;
+  double total = 1.0;
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    const double before = d.critical_time_step();
+    if (before >= 0.98 * dt_specimen) break;
+    const double factor = std::pow(dt_specimen / before, 2) * 1.05;
+    scale_membrane_mass(factor);
+    const double after = d.critical_time_step();
+    if (after < 1.01 * before) {  // not the membrane's mass: undo
+      scale_membrane_mass(1.0 / factor);
+      d.critical_time_step();
+      break;
+    }
+    total *= factor;
+  }
+  const double now = d.critical_time_step();
+  if (now < 0.98 * dt_specimen) {
+    ctx_.note("the time step is limited by the specimen-membrane contacts (membrane.contact_normal_stiffness = " +
+              fmt("%.4g", ctx_.c.membrane.contact_normal_stiffness) + " N/m on particles touching several membrane balls), not by the "
+              "membrane's mass: critical estimate " + fmt("%.4g", now) + " s vs " + fmt("%.4g", dt_specimen) + " s for the specimen alone");
+  }
+  return total;
+}
+
+void BallMembrane::scale_membrane_mass(double factor) {
+  dem::Particles& p = ctx_.dem.particles();
+  for (int k = 0; k < count_; ++k) {
+    p.mass[first_ + k] *= factor;
+    p.inertia[first_ + k] *= factor;
+  }
+  ctx_.dem.invalidate_neighbours();
+}
+
+std::vector<Vec3> BallMembrane::membrane_positions() const {
+  if (count_ == 0) return {};
+  const auto& x = ctx_.dem.particles().position;
+  return {x.begin() + first_, x.begin() + first_ + count_};
+}
+
+void BallMembrane::free_all_nodes() {
+  dem::Particles& p = ctx_.dem.particles();
+  for (int k = 0; k < count_; ++k) p.fixity[first_ + k] = 0;
+}
+
+void BallMembrane::clamp(int k, const Vec3& velocity) {
+  dem::Particles& p = ctx_.dem.particles();
+  p.fixity[first_ + k] = dem::fix_translation;
+  p.prescribed_velocity[first_ + k] = velocity;
+}
+
+void BallMembrane::apply_pressure(std::vector<Vec3> forces) {
+  auto& ext = ctx_.dem.particles().external_force;
+  for (int k = 0; k < count_; ++k) ext[first_ + k] = forces[k];
+}
+
+double BallMembrane::outward_contact_force() const {
+  const auto& x = ctx_.dem.particles().position;
+  double sum = 0.0;
+  for (const dem::ContactView& c : ctx_.dem.contacts()) {
+    if (c.i >= ctx_.cell.specimen || c.j < first_) continue;
+    const Vec3 on_membrane = -(c.normal_force * c.normal + c.shear_force);
+    const Vec3 er(x[c.j].x(), x[c.j].y(), 0.0);
+    if (er.norm() > 0.0) sum += on_membrane.dot(er.normalized());
+  }
+  return sum;
+}
+
+void BallMembrane::save_own(BoundaryState& s) const {
+  s.put("first_particle", double(first_));
+  s.put("node_count", double(count_));
+  s.put("membrane_radius", membrane_radius_);
+  s.put("ball_radius", ball_radius_);
+}
+
+void BallMembrane::restore_own(const BoundaryState& s) {
+  first_ = static_cast<int>(s.scalar("first_particle"));
+  count_ = static_cast<int>(s.scalar("node_count"));
+  membrane_radius_ = s.scalar("membrane_radius");
+  ball_radius_ = s.scalar("ball_radius");
+}
+
+}  // namespace flexmem::triaxial

@@ -1,0 +1,31 @@
+#include "triaxial/boundaries/rigid_wall.hpp"
+
+#include <cmath>
+
+#include "triaxial/run_detail.hpp"
+
+namespace flexmem::triaxial {
+
+// The cylinder servo never stopped; its contact height and the platen areas follow the platens.
+void RigidWall::enter_stage(TriaxialStage) { update_wall_geometry(ctx_.dem, ctx_.cell); }
+
+void RigidWall::before_step(TriaxialStage, std::int64_t stage_step) {
+  if (stage_step % ctx_.c.consolidation.check_interval == 0) update_wall_geometry(ctx_.dem, ctx_.cell);
+}
+
+void RigidWall::before_row(TriaxialStage) { update_wall_geometry(ctx_.dem, ctx_.cell); }
+
+BoundaryVolumes RigidWall::volumes() const {
+  const double r = wall_radius(ctx_.dem, ctx_.cell);
+  const double a = M_PI * r * r;
+  const double h = top_z(ctx_.dem, ctx_.cell) - bottom_z(ctx_.dem, ctx_.cell);
+  return {a * h, a * h, a};
+}
+
+double RigidWall::sigma3_measured(const BoundaryVolumes&, double) const {
+  dem::DemSystem& d = ctx_.dem;
+  const int k = ctx_.cell.cylinder;
+  return d.cylinder_wall(k).enabled ? d.cylinder_wall_load(k).stress : triaxial_detail::nan;
+}
+
+}  // namespace flexmem::triaxial

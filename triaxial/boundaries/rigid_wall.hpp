@@ -1,0 +1,28 @@
+#pragma once
+// The rigid cylinder of the cell as the lateral boundary (test.boundary "rigid"): it stays after
+// consolidation and its servo keeps sigma_3 while shearing. Before a boundary is installed it is
+// also the consolidation cell of every run. It has no state of its own beyond the DEM's.
+#include "triaxial/lateral_boundary.hpp"
+
+namespace flexmem::triaxial {
+
+class RigidWall final : public LateralBoundary {
+ public:
+  explicit RigidWall(const BoundaryContext& ctx) : ctx_(ctx) {}
+
+  Installation install() override { return {}; }  // nothing to install: shearing starts at once
+  void enter_stage(TriaxialStage) override;
+  void before_step(TriaxialStage, std::int64_t stage_step) override;
+  void before_row(TriaxialStage) override;
+  void step(double dt) override { ctx_.dem.step(dt); }
+  double critical_time_step() override { return ctx_.dem.critical_time_step(); }
+
+  BoundaryVolumes volumes() const override;
+  double sigma3_measured(const BoundaryVolumes& volumes, double height) const override;
+  double containment_radius() const override { return wall_radius(ctx_.dem, ctx_.cell); }
+
+ private:
+  BoundaryContext ctx_;
+};
+
+}  // namespace flexmem::triaxial
