@@ -10,7 +10,17 @@ namespace flexmem::triaxial {
 
 using namespace triaxial_detail;
 
-void TriaxialRun::advance() { boundary_->step(st_.dt); }
+namespace {
+constexpr double guard_margin = 0.9;  // the step stays below this fraction of the estimate
+constexpr double guard_refit = 0.8;   // at most this fraction after lowering, clear of the margin
+}  // namespace
+
+// The estimate changes where the neighbour list does (pairs enter the skin as contacts form), and
+// the engine checks the step at its next rebuild: guard after every rebuild, so that check passes.
+void TriaxialRun::advance() {
+  boundary_->step(st_.dt);
+  if (sys_->neighbour_builds() != guarded_builds_) guard_time_step();
+}
 
 void TriaxialRun::choose_time_step(const std::string& why) {
   const double critical = critical_time_step();
@@ -29,14 +39,16 @@ void TriaxialRun::choose_time_step(const std::string& why) {
 }
 
 void TriaxialRun::guard_time_step() {
+  guarded_builds_ = sys_->neighbour_builds();
   const double critical = critical_time_step();
-  if (st_.dt <= 0.9 * critical) return;
+  if (st_.dt <= guard_margin * critical) return;
   if (case_.run.timestep > 0.0) {
     throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s is above the stable limit: 0.9 x the critical estimate " +
                 fmt("%.6g", critical) + " s at step " + std::to_string(sys_->step_count()) + "; use a smaller value or 0 (automatic)");
   }
-  st_.dt = case_.run.timestep_fraction * critical;
-  note("time step lowered to " + fmt("%.4g", st_.dt) + " s at step " + std::to_string(sys_->step_count()));
+  st_.dt = std::min(case_.run.timestep_fraction, guard_refit) * critical;
+  note("time step lowered to " + fmt("%.4g", st_.dt) + " s at step " + std::to_string(sys_->step_count()) + " (critical estimate " +
+       fmt("%.4g", critical) + " s)");
 }
 
 }  // namespace flexmem::triaxial

@@ -210,6 +210,13 @@ TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
     CHECK_THAT(e.what(), Catch::Contains("run.timestep") && Catch::Contains("stable limit"));
   }
   CHECK_THROWS_AS(resume_triaxial(fresh_dir("triaxial-nothing"), quiet(fresh_dir("triaxial-nothing"))), flexmem::Error);
+  {  // a checkpoint of the previous format (ball and FEM fields in /driver and /fem) is refused, not misread
+    const auto old = fresh_dir("triaxial-old-checkpoint");
+    std::filesystem::create_directories(old);
+    H5File::create((old / "checkpoint.h5").string()).write_attribute("/", "format", std::string("flexmem triaxial checkpoint 2"));
+    CHECK_THROWS_WITH(resume_triaxial(old, quiet(old)), Catch::Contains("format 'flexmem triaxial checkpoint 2'") &&
+                                                             Catch::Contains("an earlier flexmem") && Catch::Contains("rerun the case"));
+  }
   // nu above the ball lattice's 1/3 is fine for the rigid wall and the FEM membrane: the run starts.
   for (const char* boundary : {"rigid", "fem"}) {
     c = tiny_case(boundary);
