@@ -13,50 +13,17 @@
 #include "triaxial/output.hpp"
 #include "core/error.hpp"
 #include "tests/support/files.hpp"
+#include "tests/triaxial/tiny_case.hpp"
 
 using namespace flexmem::triaxial;
 using flexmem::io::H5File;
 
 using flexmem::testing::fresh_dir;
+using flexmem::testing::quiet;
 using flexmem::testing::slurp;
+using flexmem::testing::tiny_case;
 
 namespace {
-
-// ~260 spheres and ~600 membrane balls, sheared to 1 %: a few seconds.
-TriaxialCase tiny_case(const std::string& boundary) {
-  TriaxialCase c = default_triaxial_case();
-  c.run.name = "tiny-" + boundary;
-  c.run.threads = 1;
-  c.test.boundary = boundary;
-  c.test.final_axial_strain = 0.01;
-  c.specimen.diameter = 0.024;
-  c.specimen.height = 0.048;
-  c.specimen.radius_min = 2.0e-3;
-  c.specimen.radius_max = 2.4e-3;
-  c.specimen.porosity = 0.45;
-  c.consolidation.stress_tolerance = 0.05;
-  c.consolidation.growth_steps = 3000;
-  c.consolidation.check_interval = 100;
-  c.membrane.ball_radius = 1.5e-3;
-  c.membrane.extension = 0.003;
-  c.settle.min_steps = 200;
-  c.settle.max_steps = 6000;
-  c.output.strain_interval = 0.002;
-  c.output.snapshot_strains = {0.0, 0.01};
-  c.output.checkpoint_interval = 0.0;
-  c.output.progress_interval = 0.0;
-  return c;
-}
-
-
-
-TriaxialOptions quiet(const std::filesystem::path& dir, std::int64_t stop = -1) {
-  TriaxialOptions o;
-  o.out_dir = dir;
-  o.quiet = true;
-  o.stop_after_steps = stop;
-  return o;
-}
 
 TriaxialRecord read_run(const std::filesystem::path& dir) { return read_record(H5File::open_read((dir / "triaxial.h5").string()), ""); }
 

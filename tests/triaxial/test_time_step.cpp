@@ -8,48 +8,31 @@
 #include "core/error.hpp"
 #include "dem/system.hpp"
 #include "tests/support/files.hpp"
+#include "tests/triaxial/tiny_case.hpp"
 #include "triaxial/case.hpp"
 #include "triaxial/checkpoint.hpp"
 #include "triaxial/triaxial.hpp"
 
 using namespace flexmem::triaxial;
 using flexmem::testing::fresh_dir;
+using flexmem::testing::quiet;
+using flexmem::testing::tiny_case;
 
 namespace {
 
-// ~145 spheres at porosity 0.7 in a rigid cell, with rows only every 20000 steps of
-// consolidation. The step is 0.88 x the estimate at full size: the estimate falls by more than
-// 12 % before the second row, so the engine would reject the step there. No contact dashpots
+// The tiny rigid case made loose: ~145 spheres at porosity 0.7, rows only every 20000 steps of
+// consolidation, the step 0.88 x the estimate at full size. The estimate falls by more than 12 %
+// before the second row, so the engine would reject the step there. No contact dashpots
 // (damping_ratio 0.5 makes steps above ~0.6 x the estimate unstable); Cundall damping instead.
 TriaxialCase loose_case() {
-  TriaxialCase c = default_triaxial_case();
+  TriaxialCase c = tiny_case("rigid");
   c.run.name = "loose";
-  c.run.threads = 1;
   c.run.timestep_fraction = 0.88;
-  c.test.boundary = "rigid";
-  c.test.final_axial_strain = 0.01;
-  c.specimen.diameter = 0.024;
-  c.specimen.height = 0.048;
-  c.specimen.radius_min = 2.0e-3;
-  c.specimen.radius_max = 2.4e-3;
   c.specimen.porosity = 0.7;
   c.specimen.damping_ratio = 0.0;
   c.specimen.local_damping = 0.3;
-  c.consolidation.stress_tolerance = 0.05;
-  c.consolidation.growth_steps = 3000;
   c.consolidation.check_interval = 20000;
-  c.output.strain_interval = 0.002;
-  c.output.snapshot_strains = {0.0, 0.01};
-  c.output.checkpoint_interval = 0.0;
-  c.output.progress_interval = 0.0;
   return c;
-}
-
-TriaxialOptions quiet(const std::filesystem::path& dir) {
-  TriaxialOptions o;
-  o.out_dir = dir;
-  o.quiet = true;
-  return o;
 }
 
 }  // namespace
