@@ -13,6 +13,7 @@
 namespace flexmem::triaxial {
 
 using namespace triaxial_detail;
+
 TriaxialRun::TriaxialRun(const TriaxialCase& c, const TriaxialOptions& o) : case_(c), options_(o) {
   validate(case_);
   io::ensure_writable_directory(options_.out_dir);
