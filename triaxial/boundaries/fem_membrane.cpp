@@ -58,7 +58,7 @@ double mass_scaling(const meshes::SurfaceMesh& mesh, const fem::ExplicitMembrane
 
 }  // namespace
 
-// The membrane, its contacts and the coupled loop; the DEM's force hook points here.
+// The membrane, its contacts and the coupled loop; the DEM registers its "membrane contacts" force contributor here.
 struct FemMembrane::Model {
   Model(dem::DemSystem& dem, const meshes::SurfaceMesh& mesh, const fem::ExplicitMembraneParams& params,
         const coupling::MembraneContactParams& contact, double max_particle_radius)
