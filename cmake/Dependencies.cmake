@@ -33,6 +33,17 @@ add_library(flexmem_cholmod INTERFACE)
 target_include_directories(flexmem_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(flexmem_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
 
+# voro++ (Voronoi cells) ships no CMake config either.
+find_path(VORO_INCLUDE_DIR voro++/voro++.hh)
+find_library(VORO_LIBRARY voro++)
+if(VORO_INCLUDE_DIR AND VORO_LIBRARY)
+  set(VORO_FOUND TRUE)
+endif()
+flexmem_require(VORO_FOUND "voro++" voro++-dev)
+add_library(flexmem_voro INTERFACE)
+target_include_directories(flexmem_voro SYSTEM INTERFACE ${VORO_INCLUDE_DIR})
+target_link_libraries(flexmem_voro INTERFACE ${VORO_LIBRARY})
+
 # gmsh 4.8 ships no CMake config either.
 find_path(GMSH_INCLUDE_DIR gmsh.h)
 find_library(GMSH_LIBRARY gmsh)

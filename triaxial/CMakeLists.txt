@@ -1,2 +1,3 @@
 # The triaxial experiment: case file, stages, lateral boundaries, measurements, output, compare.
 flexmem_layer_library(flexmem_triaxial flexmem_coupling flexmem_io tomlplusplus::tomlplusplus)
+target_link_libraries(flexmem_triaxial PRIVATE flexmem_voro)  # Voronoi cells (voronoi_volume.cpp)
