@@ -1,10 +1,13 @@
 // Voronoi specimen volume and core porosity against a simple cubic lattice (every cell a^3), the
-// exact volume of the polygonal rigid wall, and the volume of the offset hexagonal-lattice
-// membrane by the divergence theorem and by the prismatoid rule, computed here by hand.
+// exact volume of the polygonal rigid wall, and the volume enclosed by the offset hexagonal-lattice
+// membrane, plain and dented, by the divergence theorem and the prismatoid rule computed here.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
-#include "core/error.hpp"
 #include "meshes/hex_cylinder.hpp"
 #include "triaxial/specimen_generation.hpp"
 #include "triaxial/voronoi_volume.hpp"
@@ -49,13 +52,16 @@ Spheres random_spheres(int n, double r_min, double r_max, double cylinder_radius
   return s;
 }
 
-flexmem::meshes::HexCylinder hex_tube(double R, double H, double ratio, double extension) {
-  flexmem::meshes::CylinderSpec spec;
-  spec.radius = R;
-  spec.height = H;
-  spec.ratio = ratio;
-  spec.extension = extension;
-  return flexmem::meshes::make_hex_cylinder(spec);
+// R = 15 mm, H = 30 mm, R / r = 12, with 4 mm of membrane beyond each platen.
+flexmem::meshes::HexCylinder small_tube() {
+  using flexmem::meshes::MeshKind;
+  return flexmem::meshes::make_hex_cylinder({.radius = 0.015,
+                                             .height = 0.03,
+                                             .ball_radius = {},
+                                             .ratio = 12.0,
+                                             .extension = 0.004,
+                                             .kind = MeshKind::hex,
+                                             .element_size = {}});
 }
 
 // Simple cubic lattice of spacing a (layers at (k + 1/2) a from z = 0) within radius rho_max of
@@ -136,7 +142,7 @@ TEST_CASE("voronoi volume: random spheres in the rigid wall tile its polygon", "
 }
 
 TEST_CASE("voronoi volume: closed by the offset hexagonal-lattice membrane", "[voronoi_volume]") {
-  const auto hex = hex_tube(0.015, 0.03, 12.0, 0.004);
+  const auto hex = small_tube();
   const int N = hex.balls_per_ring;
   const double offset = hex.ball_radius, r = hex.radius - offset;
   // Interior rows have symmetric fans: each node moves radially by the offset.
@@ -163,7 +169,7 @@ TEST_CASE("voronoi volume: closed by the offset hexagonal-lattice membrane", "[v
 }
 
 TEST_CASE("voronoi volume: membrane draped into a void", "[voronoi_volume]") {
-  const auto hex = hex_tube(0.015, 0.03, 12.0, 0.004);
+  const auto hex = small_tube();
   const double H = hex.height, R = hex.radius;
   // A dent 1.5 mm deep, cos^2 in angle (|phi| < 0.4) and height (z in [0.3 H, 0.7 H]).
   std::vector<Vector3d> dented = hex.mesh.nodes;
@@ -207,7 +213,7 @@ TEST_CASE("voronoi volume: bad input names the value", "[voronoi_volume]") {
   CHECK_THROWS_WITH(default_core_region(0.005, 0.0, H, 0.003),
                     Contains("specimen radius = 0.005 m must exceed 2 d_max = 0.006 m"));
 
-  const auto hex = hex_tube(0.015, 0.03, 12.0, 0.004);
+  const auto hex = small_tube();
   const ContactSurface membrane{hex.mesh.triangles, hex.mesh.nodes, hex.ball_radius};
   const CoreRegion small{0.005, 0.01, 0.02};
   CHECK_THROWS_WITH(voronoi_volume({{0.0, 0.0, 0.01}, {0.0, 0.0145, 0.01}}, r2, 0.0, hex.height, membrane, small),
