@@ -13,7 +13,7 @@
 #include "triaxial/output.hpp"
 #include "core/error.hpp"
 #include "tests/support/files.hpp"
-#include "tests/triaxial/tiny_case.hpp"
+#include "tests/support/tiny_case.hpp"
 
 using namespace flexmem::triaxial;
 using flexmem::io::H5File;

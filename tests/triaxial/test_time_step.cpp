@@ -8,7 +8,7 @@
 #include "core/error.hpp"
 #include "dem/system.hpp"
 #include "tests/support/files.hpp"
-#include "tests/triaxial/tiny_case.hpp"
+#include "tests/support/tiny_case.hpp"
 #include "triaxial/case.hpp"
 #include "triaxial/checkpoint.hpp"
 #include "triaxial/triaxial.hpp"
