@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <type_traits>
 
 #include "core/error.hpp"
 
@@ -14,42 +15,56 @@ using F64 = std::vector<double>;
 
 std::uint64_t u(std::size_t n) { return static_cast<std::uint64_t>(n); }
 
-// Row-major table of `cols` doubles per item.
-template <class T>
-void put_rows(H5File& f, const std::string& path, const std::vector<T>& items, int cols,
-              const std::function<void(const T&, double*)>& row) {
-  F64 data(items.size() * cols);
+// Row-major table of `cols` values (double or int64) per item.
+template <class V, class T>
+void put_table(H5File& f, const std::string& path, const std::vector<T>& items, int cols,
+               const std::function<void(const T&, V*)>& row) {
+  std::vector<V> data(items.size() * cols);
   for (std::size_t k = 0; k < items.size(); ++k) row(items[k], data.data() + k * cols);
   f.write(path, data, {u(items.size()), u(cols)});
 }
 template <class T>
+void put_rows(H5File& f, const std::string& path, const std::vector<T>& items, int cols,
+              const std::function<void(const T&, double*)>& row) {
+  put_table<double, T>(f, path, items, cols, row);
+}
+template <class T>
 void put_ints(H5File& f, const std::string& path, const std::vector<T>& items, int cols,
               const std::function<void(const T&, std::int64_t*)>& row) {
-  I64 data(items.size() * cols);
-  for (std::size_t k = 0; k < items.size(); ++k) row(items[k], data.data() + k * cols);
-  f.write(path, data, {u(items.size()), u(cols)});
+  put_table<std::int64_t, T>(f, path, items, cols, row);
 }
 void put_vec3(H5File& f, const std::string& path, const std::vector<Vec3>& v) {
   put_rows<Vec3>(f, path, v, 3, [](const Vec3& x, double* r) { r[0] = x[0], r[1] = x[1], r[2] = x[2]; });
 }
 
-F64 get_rows(const H5File& f, const std::string& path, std::size_t cols, std::size_t& rows) {
+// A table written by put_table: its values and, in `rows`, how many rows of `cols` it has.
+template <class V>
+std::vector<V> get_table(const H5File& f, const std::string& path, std::size_t cols, std::size_t& rows) {
   if (!f.exists(path)) throw Error(f.path() + ": DEM checkpoint dataset '" + path + "' is missing");
-  F64 d = f.read_doubles(path);
+  std::vector<V> d;
+  if constexpr (std::is_same_v<V, double>) d = f.read_doubles(path);
+  else d = f.read_int64(path);
   if (d.size() % cols != 0)
     throw Error(f.path() + ": dataset '" + path + "' has " + std::to_string(d.size()) +
                 " values, not a multiple of " + std::to_string(cols));
   rows = d.size() / cols;
   return d;
 }
+F64 get_rows(const H5File& f, const std::string& path, std::size_t cols, std::size_t& rows) {
+  return get_table<double>(f, path, cols, rows);
+}
 I64 get_ints(const H5File& f, const std::string& path, std::size_t cols, std::size_t& rows) {
-  if (!f.exists(path)) throw Error(f.path() + ": DEM checkpoint dataset '" + path + "' is missing");
-  I64 d = f.read_int64(path);
-  if (d.size() % cols != 0)
-    throw Error(f.path() + ": dataset '" + path + "' has " + std::to_string(d.size()) +
-                " values, not a multiple of " + std::to_string(cols));
-  rows = d.size() / cols;
-  return d;
+  return get_table<std::int64_t>(f, path, cols, rows);
+}
+// Two tables of the same items, one of doubles and one of ints: checks that they agree in length
+// and hands each item's two rows to `item`.
+void for_each_item(const H5File& f, const std::string& doubles, std::size_t double_cols, const std::string& ints,
+                   std::size_t int_cols, const std::function<void(const double*, const std::int64_t*)>& item) {
+  std::size_t rows = 0, int_rows = 0;
+  const F64 d = get_rows(f, doubles, double_cols, rows);
+  const I64 i = get_ints(f, ints, int_cols, int_rows);
+  if (rows != int_rows) throw Error(f.path() + ": '" + doubles + "' and '" + ints + "' disagree in length");
+  for (std::size_t k = 0; k < rows; ++k) item(d.data() + k * double_cols, i.data() + k * int_cols);
 }
 std::vector<Vec3> get_vec3(const H5File& f, const std::string& path, std::size_t expected) {
   std::size_t rows = 0;
@@ -71,6 +86,32 @@ dem::Servo servo_from(const double* r, std::int64_t enabled) {
   s.target_stress = r[0], s.relaxation = r[1], s.max_velocity = r[2];
   return s;
 }
+// Walls: `cols` values each (the geometry, then the servo's three) and ints material, enabled, servo enabled.
+template <class Wall>
+void put_walls(H5File& f, const std::string& path, const std::vector<Wall>& walls, int cols,
+               const std::function<void(const Wall&, double*)>& geometry) {
+  put_rows<Wall>(f, path + "/values", walls, cols, [&](const Wall& w, double* r) {
+    geometry(w, r);
+    servo_row(w.servo, r + cols - 3);
+  });
+  put_ints<Wall>(f, path + "/ints", walls, 3, [](const Wall& w, std::int64_t* r) {
+    r[0] = w.material, r[1] = w.enabled ? 1 : 0, r[2] = w.servo.enabled ? 1 : 0;
+  });
+}
+template <class Wall>
+std::vector<Wall> get_walls(const H5File& f, const std::string& path, std::size_t cols,
+                            const std::function<void(const double*, Wall&)>& geometry) {
+  std::vector<Wall> walls;
+  for_each_item(f, path + "/values", cols, path + "/ints", 3, [&](const double* r, const std::int64_t* i) {
+    Wall w;
+    geometry(r, w);
+    w.servo = servo_from(r + cols - 3, i[2]);
+    w.material = static_cast<int>(i[0]), w.enabled = i[1] != 0;
+    walls.push_back(w);
+  });
+  return walls;
+}
+
 void load_row(const dem::WallLoad& l, double* r) {
   r[0] = l.force[0], r[1] = l.force[1], r[2] = l.force[2], r[3] = l.normal_force, r[4] = l.stress,
   r[5] = l.stiffness, r[6] = l.damping, r[7] = l.contacts;
@@ -145,24 +186,14 @@ void write_dem_state(H5File& f, const std::string& g, const dem::DemState& s) {
   put_rows<dem::Bond>(f, p + "bonds/state", s.bonds, 4, [](const dem::Bond& b, double* r) {
     r[0] = b.rest_length, r[1] = b.shear[0], r[2] = b.shear[1], r[3] = b.shear[2];
   });
-  put_rows<dem::PlaneWall>(f, p + "plane_walls/values", s.plane_walls, 13, [](const dem::PlaneWall& w, double* r) {
+  put_walls<dem::PlaneWall>(f, p + "plane_walls", s.plane_walls, 13, [](const dem::PlaneWall& w, double* r) {
     for (int d = 0; d < 3; ++d) r[d] = w.point[d], r[3 + d] = w.normal[d], r[6 + d] = w.velocity[d];
     r[9] = w.area;
-    servo_row(w.servo, r + 10);
   });
-  put_ints<dem::PlaneWall>(f, p + "plane_walls/ints", s.plane_walls, 3, [](const dem::PlaneWall& w, std::int64_t* r) {
-    r[0] = w.material, r[1] = w.enabled ? 1 : 0, r[2] = w.servo.enabled ? 1 : 0;
+  put_walls<dem::CylinderWall>(f, p + "cylinder_walls", s.cylinder_walls, 12, [](const dem::CylinderWall& w, double* r) {
+    for (int d = 0; d < 3; ++d) r[d] = w.axis_point[d], r[3 + d] = w.axis[d];
+    r[6] = w.radius, r[7] = w.radial_velocity, r[8] = w.height;
   });
-  put_rows<dem::CylinderWall>(f, p + "cylinder_walls/values", s.cylinder_walls, 12,
-                              [](const dem::CylinderWall& w, double* r) {
-                                for (int d = 0; d < 3; ++d) r[d] = w.axis_point[d], r[3 + d] = w.axis[d];
-                                r[6] = w.radius, r[7] = w.radial_velocity, r[8] = w.height;
-                                servo_row(w.servo, r + 9);
-                              });
-  put_ints<dem::CylinderWall>(f, p + "cylinder_walls/ints", s.cylinder_walls, 3,
-                              [](const dem::CylinderWall& w, std::int64_t* r) {
-                                r[0] = w.material, r[1] = w.enabled ? 1 : 0, r[2] = w.servo.enabled ? 1 : 0;
-                              });
   put_rows<dem::WallLoad>(f, p + "plane_walls/loads", s.plane_wall_loads, 8, load_row);
   put_rows<dem::WallLoad>(f, p + "cylinder_walls/loads", s.cylinder_wall_loads, 8, load_row);
   put_ints<dem::ContactHistory>(f, p + "contacts/ids", s.contacts, 2, [](const dem::ContactHistory& h, std::int64_t* r) {
@@ -221,19 +252,14 @@ dem::DemState read_dem_state(const H5File& f, const std::string& g) {
   }
   const F64 mats = get_rows(f, p + "materials", 3, rows);
   for (std::size_t k = 0; k < rows; ++k) s.materials.push_back({mats[3 * k], mats[3 * k + 1], mats[3 * k + 2]});
-  const F64 table = get_rows(f, p + "contact_table", 7, rows);
-  std::size_t frows = 0;
-  const I64 forms = get_ints(f, p + "contact_table_form_set", 2, frows);
-  if (frows != rows) throw Error(f.path() + ": contact table arrays disagree in length");
-  for (std::size_t k = 0; k < rows; ++k) {
+  for_each_item(f, p + "contact_table", 7, p + "contact_table_form_set", 2, [&](const double* r, const std::int64_t* i) {
     dem::LinearContactParams l;
-    const double* r = table.data() + 7 * k;
     l.normal_stiffness = r[0], l.shear_stiffness = r[1], l.friction = r[2], l.normal_damping_ratio = r[3];
     l.shear_damping_ratio = r[4], l.normal_damping_rate = r[5], l.shear_damping_rate = r[6];
-    l.damping = static_cast<dem::DampingForm>(forms[2 * k]);
+    l.damping = static_cast<dem::DampingForm>(i[0]);
     s.contact_table.push_back(l);
-    s.contact_table_set.push_back(static_cast<unsigned char>(forms[2 * k + 1]));
-  }
+    s.contact_table_set.push_back(static_cast<unsigned char>(i[1]));
+  });
   const F64 bp = get_rows(f, p + "bond_params", 6, rows);
   for (std::size_t k = 0; k < rows; ++k) {
     dem::BondParams b;
@@ -242,55 +268,30 @@ dem::DemState read_dem_state(const H5File& f, const std::string& g) {
     b.normal_damping_ratio = r[4], b.shear_damping_ratio = r[5];
     s.bond_params.push_back(b);
   }
-  const I64 bid = get_ints(f, p + "bonds/ids", 4, rows);
-  std::size_t brows = 0;
-  const F64 bst = get_rows(f, p + "bonds/state", 4, brows);
-  if (brows != rows) throw Error(f.path() + ": bond arrays disagree in length");
-  for (std::size_t k = 0; k < rows; ++k) {
+  for_each_item(f, p + "bonds/state", 4, p + "bonds/ids", 4, [&](const double* r, const std::int64_t* i) {
     dem::Bond b;
-    b.i = static_cast<int>(bid[4 * k]), b.j = static_cast<int>(bid[4 * k + 1]);
-    b.params = static_cast<int>(bid[4 * k + 2]), b.broken = bid[4 * k + 3] != 0;
-    b.rest_length = bst[4 * k], b.shear = {bst[4 * k + 1], bst[4 * k + 2], bst[4 * k + 3]};
+    b.i = static_cast<int>(i[0]), b.j = static_cast<int>(i[1]), b.params = static_cast<int>(i[2]), b.broken = i[3] != 0;
+    b.rest_length = r[0], b.shear = {r[1], r[2], r[3]};
     s.bonds.push_back(b);
-  }
-  const F64 pv = get_rows(f, p + "plane_walls/values", 13, rows);
-  const I64 pi = get_ints(f, p + "plane_walls/ints", 3, brows);
-  for (std::size_t k = 0; k < rows && k < brows; ++k) {
-    dem::PlaneWall w;
-    const double* r = pv.data() + 13 * k;
+  });
+  s.plane_walls = get_walls<dem::PlaneWall>(f, p + "plane_walls", 13, [](const double* r, dem::PlaneWall& w) {
     w.point = {r[0], r[1], r[2]}, w.normal = {r[3], r[4], r[5]}, w.velocity = {r[6], r[7], r[8]};
     w.area = r[9];
-    w.servo = servo_from(r + 10, pi[3 * k + 2]);
-    w.material = static_cast<int>(pi[3 * k]), w.enabled = pi[3 * k + 1] != 0;
-    s.plane_walls.push_back(w);
-  }
-  const F64 cvv = get_rows(f, p + "cylinder_walls/values", 12, rows);
-  const I64 cii = get_ints(f, p + "cylinder_walls/ints", 3, brows);
-  for (std::size_t k = 0; k < rows && k < brows; ++k) {
-    dem::CylinderWall w;
-    const double* r = cvv.data() + 12 * k;
+  });
+  s.cylinder_walls = get_walls<dem::CylinderWall>(f, p + "cylinder_walls", 12, [](const double* r, dem::CylinderWall& w) {
     w.axis_point = {r[0], r[1], r[2]}, w.axis = {r[3], r[4], r[5]};
     w.radius = r[6], w.radial_velocity = r[7], w.height = r[8];
-    w.servo = servo_from(r + 9, cii[3 * k + 2]);
-    w.material = static_cast<int>(cii[3 * k]), w.enabled = cii[3 * k + 1] != 0;
-    s.cylinder_walls.push_back(w);
-  }
+  });
   const F64 pl = get_rows(f, p + "plane_walls/loads", 8, rows);
   for (std::size_t k = 0; k < rows; ++k) s.plane_wall_loads.push_back(load_from(pl.data() + 8 * k));
   const F64 cl = get_rows(f, p + "cylinder_walls/loads", 8, rows);
   for (std::size_t k = 0; k < rows; ++k) s.cylinder_wall_loads.push_back(load_from(cl.data() + 8 * k));
-  const I64 hid = get_ints(f, p + "contacts/ids", 2, rows);
-  const F64 hsh = get_rows(f, p + "contacts/shear", 3, brows);
-  if (brows != rows) throw Error(f.path() + ": contact arrays disagree in length");
-  for (std::size_t k = 0; k < rows; ++k)
-    s.contacts.push_back({static_cast<int>(hid[2 * k]), static_cast<int>(hid[2 * k + 1]),
-                          Vec3(hsh[3 * k], hsh[3 * k + 1], hsh[3 * k + 2])});
-  const I64 wid = get_ints(f, p + "wall_contacts/ids", 2, rows);
-  const F64 wsh = get_rows(f, p + "wall_contacts/shear", 3, brows);
-  if (brows != rows) throw Error(f.path() + ": wall contact arrays disagree in length");
-  for (std::size_t k = 0; k < rows; ++k)
-    s.wall_contacts.push_back({static_cast<int>(wid[2 * k]), static_cast<int>(wid[2 * k + 1]),
-                               Vec3(wsh[3 * k], wsh[3 * k + 1], wsh[3 * k + 2])});
+  for_each_item(f, p + "contacts/shear", 3, p + "contacts/ids", 2, [&](const double* r, const std::int64_t* i) {
+    s.contacts.push_back({static_cast<int>(i[0]), static_cast<int>(i[1]), Vec3(r[0], r[1], r[2])});
+  });
+  for_each_item(f, p + "wall_contacts/shear", 3, p + "wall_contacts/ids", 2, [&](const double* r, const std::int64_t* i) {
+    s.wall_contacts.push_back({static_cast<int>(i[0]), static_cast<int>(i[1]), Vec3(r[0], r[1], r[2])});
+  });
   std::size_t refs = 0;
   get_rows(f, p + "neighbour_reference", 3, refs);
   s.neighbour_reference = get_vec3(f, p + "neighbour_reference", refs);
@@ -303,14 +304,7 @@ dem::DemState read_dem_state(const H5File& f, const std::string& g) {
 }
 
 void write_dem_checkpoint(const std::filesystem::path& path, const dem::DemState& state) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    H5File f = H5File::create(tmp.string());
-    write_dem_state(f, "dem", state);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+  write_h5_atomically(path, [&](H5File& f) { write_dem_state(f, "dem", state); });
 }
 
 dem::DemState read_dem_checkpoint(const std::filesystem::path& path) {

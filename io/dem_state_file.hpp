@@ -14,7 +14,7 @@ void write_dem_state(H5File& file, const std::string& group, const dem::DemState
 // Reads what write_dem_state wrote; throws flexmem::Error naming a missing or malformed dataset.
 dem::DemState read_dem_state(const H5File& file, const std::string& group);
 
-// A file holding only the DEM state: written as "<path>.tmp" and renamed, so it is whole or absent.
+// A file holding only the DEM state, written atomically (io/atomic_file.hpp): whole or absent.
 void write_dem_checkpoint(const std::filesystem::path& path, const dem::DemState& state);
 dem::DemState read_dem_checkpoint(const std::filesystem::path& path);
 

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 
 namespace flexmem::io {
 namespace {
@@ -22,6 +23,36 @@ void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 [[noreturn]] void fail(const std::string& file, const std::string& what) {
   throw Error("HDF5 file '" + file + "': " + what);
+}
+
+// The innermost cause on HDF5's error stack; for a failed read or write the driver's
+// "error message = '<strerror>'" (e.g. 'File too large').
+std::string hdf5_cause() {
+  std::string cause;
+  const auto visit = [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+    std::string& text = *static_cast<std::string*>(out);
+    const std::string desc = e->desc ? e->desc : "";
+    const std::size_t at = desc.find("error message = '");
+    if (at != std::string::npos) {
+      text = desc.substr(at + 17, desc.find('\'', at + 17) - at - 17);
+      return 1;  // the system error: stop here
+    }
+    if (text.empty()) text = desc;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, visit, &cause);
+  return cause.empty() ? "unknown HDF5 error" : cause;
+}
+
+// A failed HDF5 call that may have touched the disk: say why.
+[[noreturn]] void fail_io(const std::string& file, const std::string& what) { fail(file, what + ": " + hdf5_cause()); }
+
+hid_t open_existing(const std::string& path, unsigned flags, const std::string& purpose) {
+  quiet_hdf5();
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "missing or not an HDF5 file");
+  const hid_t id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
+  if (id < 0) fail(path, "cannot open for " + purpose);
+  return id;
 }
 
 hid_t link_properties() {
@@ -46,7 +77,7 @@ void write_dataset(hid_t file, const std::string& file_name, const std::string& 
   Handle set{H5Dcreate2(file, path.c_str(), type, space.id, lcpl.id, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
   if (set.id < 0) fail(file_name, "cannot create dataset '" + path + "'");
   if (!data.empty() && H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    fail(file_name, "cannot write dataset '" + path + "'");
+    fail_io(file_name, "cannot write dataset '" + path + "'");
 }
 
 template <typename T>
@@ -131,24 +162,34 @@ H5File H5File::create(const std::string& path) {
   return H5File(id, path);
 }
 
-H5File H5File::open_read(const std::string& path) {
+H5File H5File::create_in_memory(const std::string& name) {
   quiet_hdf5();
-  if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "missing or not an HDF5 file");
-  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (id < 0) fail(path, "cannot open for reading");
-  return H5File(id, path);
+  Handle access{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  if (access.id < 0 || H5Pset_fapl_core(access.id, 1 << 20, 0) < 0) fail(name, "cannot set up an in-memory file");
+  const hid_t id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id);
+  if (id < 0) fail_io(name, "cannot create in memory");
+  return H5File(id, name);
 }
 
-H5File H5File::open_append(const std::string& path) {
-  quiet_hdf5();
-  if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "missing or not an HDF5 file");
-  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (id < 0) fail(path, "cannot open for writing");
-  return H5File(id, path);
+H5File H5File::open_read(const std::string& path) { return H5File(open_existing(path, H5F_ACC_RDONLY, "reading"), path); }
+
+H5File H5File::open_append(const std::string& path) { return H5File(open_existing(path, H5F_ACC_RDWR, "writing"), path); }
+
+void H5File::close() {
+  if (id_ < 0) return;
+  const hid_t id = id_;
+  id_ = -1;
+  // Flush first: H5Fclose defers closing (and so its errors) while any object is still open.
+  if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) {
+    const std::string cause = hdf5_cause();
+    H5Fclose(id);
+    fail(path_, "cannot write the file out: " + cause);
+  }
+  if (H5Fclose(id) < 0) fail_io(path_, "cannot close");
 }
 
 H5File::~H5File() {
-  if (id_ >= 0) H5Fclose(id_);
+  if (id_ >= 0) H5Fclose(id_);  // fallback only: writers call close() to learn of a failure
 }
 
 H5File::H5File(H5File&& other) noexcept : id_(other.id_), path_(std::move(other.path_)) { other.id_ = -1; }
@@ -181,7 +222,7 @@ void H5File::write_string(const std::string& path, const std::string& text) {
   std::string padded = text;
   if (padded.empty()) padded.push_back('\0');
   if (H5Dwrite(set.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, padded.data()) < 0)
-    fail(path_, "cannot write dataset '" + path + "'");
+    fail_io(path_, "cannot write dataset '" + path + "'");
 }
 
 void H5File::create_table(const std::string& path, std::uint64_t columns) {
@@ -215,8 +256,8 @@ void H5File::append_rows(const std::string& path, const std::vector<double>& row
   H5Sselect_hyperslab(file_space.id, H5S_SELECT_SET, start, nullptr, count, nullptr);
   Handle memory_space{H5Screate_simple(2, count, nullptr), H5Sclose};
   if (H5Dwrite(set.id, H5T_NATIVE_DOUBLE, memory_space.id, file_space.id, H5P_DEFAULT, rows.data()) < 0)
-    fail(path_, "cannot append to table '" + path + "'");
-  H5Fflush(id_, H5F_SCOPE_GLOBAL);
+    fail_io(path_, "cannot append to table '" + path + "'");
+  flush();
 }
 
 void H5File::write_attribute(const std::string& object, const std::string& name, double value) {
@@ -287,6 +328,29 @@ std::string H5File::read_attribute_string(const std::string& object, const std::
   return read_string_from(attribute.id, true, path_, "attribute '" + name + "'");
 }
 
-void H5File::flush() { H5Fflush(id_, H5F_SCOPE_GLOBAL); }
+void H5File::flush() {
+  if (H5Fflush(id_, H5F_SCOPE_GLOBAL) < 0) fail_io(path_, "cannot flush");
+}
+
+std::string H5File::image() {
+  flush();
+  const ssize_t size = H5Fget_file_image(id_, nullptr, 0);
+  if (size < 0) fail_io(path_, "cannot take the file image");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(id_, bytes.data(), bytes.size()) != size) fail_io(path_, "cannot take the file image");
+  return bytes;
+}
+
+void write_h5_atomically(const std::filesystem::path& target, const std::function<void(H5File&)>& fill) {
+  // Built in memory, written by write_all: HDF5 1.10 does not survive a failed disk write of its own
+  // (its cache is left inconsistent and it crashes closing the file at exit).
+  write_atomically(target, [&](const TemporaryFile& temporary) {
+    H5File file = H5File::create_in_memory(temporary.path.string());
+    fill(file);
+    const std::string bytes = file.image();
+    file.close();
+    write_all(temporary.fd, bytes);
+  });
+}
 
 }  // namespace flexmem::io

@@ -3,6 +3,8 @@
 // groups created on demand from slash-separated paths, scalar attributes, and
 // resizable (chunked) 2-D datasets that grow by rows for time series flushed as a run goes.
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -10,7 +12,9 @@ namespace flexmem::io {
 
 class H5File {
  public:
-  static H5File create(const std::string& path);     // truncates
+  static H5File create(const std::string& path);     // truncates; writers use write_h5_atomically instead
+  // A new file kept in memory under `name` (nothing is written to disk); image() returns its bytes.
+  static H5File create_in_memory(const std::string& name);
   static H5File open_read(const std::string& path);  // throws flexmem::Error if missing/invalid
   static H5File open_append(const std::string& path);
   ~H5File();
@@ -42,7 +46,11 @@ class H5File {
   std::int64_t read_attribute_int64(const std::string& object, const std::string& name) const;
   std::string read_attribute_string(const std::string& object, const std::string& name) const;
 
-  void flush();
+  void flush();  // throws flexmem::Error if the data cannot be written out
+  std::string image();  // the whole file as it would lie on disk (flushed first)
+  // Writes everything out and closes; throws flexmem::Error if that fails. A writer must call it:
+  // the destructor closes too, but cannot report a failure.
+  void close();
   const std::string& path() const { return path_; }
 
  private:
@@ -50,5 +58,9 @@ class H5File {
   long long id_ = -1;  // hid_t, kept opaque so this header needs no HDF5 include
   std::string path_;
 };
+
+// A whole HDF5 file written atomically (io/atomic_file.hpp): `fill` writes into a new file built
+// in memory, whose bytes then go to the temporary with every write checked.
+void write_h5_atomically(const std::filesystem::path& target, const std::function<void(H5File&)>& fill);
 
 }  // namespace flexmem::io

@@ -1,8 +1,10 @@
 #include "triaxial/checkpoint.hpp"
 
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
 #include <string>
 
-#include "io/atomic_file.hpp"
 #include "io/dem_state_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "core/error.hpp"
@@ -135,21 +137,26 @@ FemMembraneCheckpoint read_fem(const io::H5File& f, const std::string& g) {
   return c;
 }
 
+// Test hook (tests/apps/test_cli_crash_safety.cpp): FLEXMEM_TEST_KILL_IN_CHECKPOINT=N puts half of what is built into the temporary (f.path()) and dies, in the first checkpoint at step >= N.
+void kill_if_testing(io::H5File& f, std::int64_t step) {
+  const char* at = std::getenv("FLEXMEM_TEST_KILL_IN_CHECKPOINT");
+  if (at == nullptr || step < std::atoll(at)) return;
+  const std::string part = f.image();
+  std::ofstream(f.path(), std::ios::binary).write(part.data(), static_cast<std::streamsize>(part.size() / 2)).flush();
+  std::raise(SIGKILL);
+}
+
 }  // namespace
 
 void write_triaxial_checkpoint(const std::filesystem::path& path, const TriaxialCheckpoint& cp) {
-  const std::filesystem::path tmp = io::temporary_path_for(path);
-  {
-    io::H5File f = io::H5File::create(tmp.string());
+  io::write_h5_atomically(path, [&](io::H5File& f) {
     f.write_attribute("/", "format", std::string("flexmem triaxial checkpoint 2"));
     io::write_dem_state(f, "dem", cp.dem);
+    kill_if_testing(f, cp.dem.step);
     write_driver(f, "/driver", cp.driver);
     write_record(f, "/record", cp.record);
     if (cp.fem) write_fem(f, "/fem", *cp.fem);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("cannot write checkpoint '" + path.string() + "': " + ec.message());
+  });
 }
 
 TriaxialCheckpoint read_triaxial_checkpoint(const std::filesystem::path& path) {

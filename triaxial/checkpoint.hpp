@@ -1,7 +1,7 @@
 #pragma once
 // Checkpoint of a triaxial run: the complete DEM state, the driver's own state (stage,
 // ids, references of the strains) and everything recorded so far, in one HDF5 file
-// written under a temporary name and renamed, so a checkpoint is whole or absent.
+// written atomically (io/atomic_file.hpp): a checkpoint is whole or absent, a failed one leaves the last.
 #include <cstdint>
 #include <filesystem>
 #include <optional>

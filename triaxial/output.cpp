@@ -133,18 +133,19 @@ std::string history_csv_line(const HistoryRow& row) {
   return line + "\n";
 }
 
-HistoryCsv::HistoryCsv(const std::filesystem::path& path, const std::vector<HistoryRow>& rows) {
+namespace {
+// `path` holding the header and `rows`. Rows after a checkpoint's are dropped: the resumed run computes them again.
+const std::filesystem::path& rewritten(const std::filesystem::path& path, const std::vector<HistoryRow>& rows) {
   std::string text = join(history_columns(), ",") + "\n";
   for (const HistoryRow& r : rows) text += history_csv_line(r);
   io::write_file_atomically(path, text);
-  stream_.open(path, std::ios::app | std::ios::binary);
-  if (!stream_) throw Error("cannot append to '" + path.string() + "'");
+  return path;
 }
+}  // namespace
 
-void HistoryCsv::append(const HistoryRow& row) {
-  stream_ << history_csv_line(row);
-  stream_.flush();  // an interrupted run keeps every row written so far
-}
+HistoryCsv::HistoryCsv(const std::filesystem::path& path, const std::vector<HistoryRow>& rows) : file_(rewritten(path, rows)) {}
+
+void HistoryCsv::append(const HistoryRow& row) { file_.append(history_csv_line(row)); }
 
 void write_record(io::H5File& f, const std::string& group, const TriaxialRecord& rec) {
   const std::string g = group.empty() ? "" : group;
@@ -274,15 +275,7 @@ std::string triaxial_xdmf(const TriaxialRecord& rec, const std::string& h5) {
 }
 
 void write_triaxial_files(const std::filesystem::path& dir, const TriaxialRecord& record) {
-  const std::filesystem::path h5 = dir / "triaxial.h5";
-  const std::filesystem::path tmp = io::temporary_path_for(h5);
-  {
-    io::H5File f = io::H5File::create(tmp.string());
-    write_record(f, "", record);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, h5, ec);
-  if (ec) throw Error("cannot write '" + h5.string() + "': " + ec.message());
+  io::write_h5_atomically(dir / "triaxial.h5", [&](io::H5File& f) { write_record(f, "", record); });
   io::write_file_atomically(dir / "triaxial.xdmf", triaxial_xdmf(record, "triaxial.h5"));
 }
 

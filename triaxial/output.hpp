@@ -6,10 +6,10 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "io/append_file.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace flexmem::triaxial {
@@ -61,19 +61,19 @@ struct TriaxialRecord {
   std::vector<std::string> notes;                      // time step report, warnings, summary lines
 };
 
-// Appends rows to history.csv and flushes each one, so an interrupted run keeps them.
+// Appends rows to history.csv, each handed to the kernel at once, so a killed run keeps them.
 class HistoryCsv {
  public:
-  // Rewrites `path` atomically with the header and `rows` (a resumed run starts from its checkpoint).
+  // Rewrites `path` atomically with the header and `rows`: a resumed run starts from its checkpoint's rows.
   HistoryCsv(const std::filesystem::path& path, const std::vector<HistoryRow>& rows);
-  void append(const HistoryRow& row);
+  void append(const HistoryRow& row);  // throws flexmem::Error naming the file if the row cannot be written
 
  private:
-  std::ofstream stream_;
+  io::AppendFile file_;
 };
 std::string history_csv_line(const HistoryRow& row);
 
-// Writes triaxial.h5 (via a temporary name and rename) and triaxial.xdmf in `dir`.
+// Writes triaxial.h5 and triaxial.xdmf in `dir`, each atomically (io/atomic_file.hpp).
 void write_triaxial_files(const std::filesystem::path& dir, const TriaxialRecord& record);
 
 // The HDF5 part alone, into an open file under `group` ("" = root); used by checkpoints too.

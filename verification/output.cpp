@@ -9,7 +9,6 @@
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/xdmf_writer.hpp"
-#include "core/error.hpp"
 
 namespace flexmem::verification {
 namespace {
@@ -37,7 +36,6 @@ std::string json_string(const std::string& s) {
 }
 
 void write_result_h5(const std::filesystem::path& path, const VerificationCase& c, const VerificationResult& r) {
-  const std::filesystem::path tmp = io::temporary_path_for(path);
   const auto n = static_cast<std::uint64_t>(r.nodes), m = static_cast<std::uint64_t>(r.mesh.triangles.size());
   std::vector<double> nodes(3 * n), disp(3 * n), deformed(3 * n), ur(n);
   double umax = 0.0;
@@ -57,8 +55,7 @@ void write_result_h5(const std::filesystem::path& path, const VerificationCase& 
   std::vector<std::int64_t> tris(3 * m);
   for (std::uint64_t t = 0; t < m; ++t)
     for (int k = 0; k < 3; ++k) tris[3 * t + k] = r.mesh.triangles[t][k];
-  {
-    io::H5File f = io::H5File::create(tmp.string());
+  io::write_h5_atomically(path, [&](io::H5File& f) {
     f.write("mesh/nodes", nodes, {n, 3});
     f.write("mesh/triangles", tris, {m, 3});
     f.write("mesh/deformed_nodes_scaled", deformed, {n, 3});
@@ -80,13 +77,7 @@ void write_result_h5(const std::filesystem::path& path, const VerificationCase& 
     f.write_attribute("/", "youngs", c.youngs);
     f.write_attribute("/", "poisson", c.poisson);
     f.write_attribute("/", "thickness", c.thickness);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw Error("cannot write '" + path.string() + "': " + ec.message());
-  }
+  });
 }
 
 }  // namespace

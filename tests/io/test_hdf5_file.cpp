@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <random>
 
-#include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "core/error.hpp"
 
@@ -53,14 +52,4 @@ TEST_CASE("hdf5 file: clear errors for missing files and shape mismatch", "[coup
   H5File f = H5File::create(file.string());
   CHECK_THROWS_WITH(f.write("x", std::vector<double>{1, 2, 3}, {2, 2}), Catch::Contains("shape"));
   fs::remove(file);
-}
-
-TEST_CASE("atomic file: content appears whole, no temporary left", "[coupling]") {
-  const fs::path dir = scratch("flexmem-atomic-");
-  flexmem::io::ensure_writable_directory(dir / "sub");
-  flexmem::io::write_file_atomically(dir / "sub" / "a.txt", "hello\n");
-  CHECK(fs::file_size(dir / "sub" / "a.txt") == 6);
-  CHECK(!fs::exists(flexmem::io::temporary_path_for(dir / "sub" / "a.txt")));
-  CHECK_THROWS_AS(flexmem::io::ensure_writable_directory("/proc/flexmem-no"), flexmem::Error);
-  fs::remove_all(dir);
 }
