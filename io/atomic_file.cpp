@@ -94,6 +94,7 @@ void write_all(int fd, const std::string& bytes) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) throw Error(with_errno("write"));
+    if (n == 0) throw Error("write: no byte written");
     done += static_cast<std::size_t>(n);
   }
 }

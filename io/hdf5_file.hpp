@@ -59,8 +59,8 @@ class H5File {
   std::string path_;
 };
 
-// A whole HDF5 file written atomically (io/atomic_file.hpp): `fill` writes into a new file built
-// in memory, whose bytes then go to the temporary with every write checked.
+// A whole HDF5 file written atomically (io/atomic_file.hpp): `fill` writes into a new file built in
+// memory (named as the temporary), whose bytes then go to the temporary with every write checked.
 void write_h5_atomically(const std::filesystem::path& target, const std::function<void(H5File&)>& fill);
 
 }  // namespace flexmem::io

@@ -137,7 +137,7 @@ FemMembraneCheckpoint read_fem(const io::H5File& f, const std::string& g) {
   return c;
 }
 
-// Test hook (tests/apps/test_cli_crash_safety.cpp): FLEXMEM_TEST_KILL_IN_CHECKPOINT=N puts half of what is built into the temporary (f.path()) and dies, in the first checkpoint at step >= N.
+// Test hook (tests/apps/test_cli_crash_safety.cpp): FLEXMEM_TEST_KILL_IN_CHECKPOINT=N dies with half of the first checkpoint at step >= N in its temporary.
 void kill_if_testing(io::H5File& f, std::int64_t step) {
   const char* at = std::getenv("FLEXMEM_TEST_KILL_IN_CHECKPOINT");
   if (at == nullptr || step < std::atoll(at)) return;
