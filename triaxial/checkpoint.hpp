@@ -1,8 +1,8 @@
 #pragma once
 // Checkpoint of a triaxial run: the complete DEM state, the driver's own state (stage,
 // ids, references of the strains), the lateral boundary's own state and everything recorded
-// so far, in one HDF5 file written under a temporary name and renamed, so a checkpoint is
-// whole or absent.
+// so far, in one HDF5 file written atomically (io/atomic_file.hpp): a checkpoint is whole or
+// absent, and a failed write leaves the previous one.
 #include <cstdint>
 #include <filesystem>
 #include <vector>
