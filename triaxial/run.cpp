@@ -52,6 +52,8 @@ TriaxialSummary TriaxialRun::execute() {
   stage_builds_ = guarded_builds_ = sys_->neighbour_builds();
   stage_clock_ = Clock::now();
   progress_strain_ = 0.0;
+  // A run killed before its first stage ends can still be resumed.
+  if (!std::filesystem::exists(options_.out_dir / checkpoint_file_name)) checkpoint();
   try {
     while (st_.stage != TriaxialStage::done) {
       bool completed = false;

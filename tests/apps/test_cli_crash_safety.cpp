@@ -158,8 +158,9 @@ std::vector<std::string> temporaries_in(const fs::path& dir) {
 
 TEST_CASE("crash safety: SIGKILL between history rows, then --resume gives the uninterrupted history", "[apps][crash]") {
   const Reference ref = reference("crash-sigkill");
-  // Early in consolidation, late in consolidation, after the first row of shearing.
-  for (const std::size_t lines : {ref.lines / 2, ref.lines - 8, ref.lines - 3}) {
+  // At the first row (before any stage has ended: the run's opening checkpoint), early and late
+  // in consolidation, after the first row of shearing.
+  for (const std::size_t lines : {std::size_t{2}, ref.lines / 2, ref.lines - 8, ref.lines - 3}) {
     const fs::path dir = ref.root / ("killed-at-" + std::to_string(lines));
     const Ended killed = signal_at(fresh_run(ref.root, dir), dir, lines, SIGKILL, dir.string() + ".log");
     CHECK(killed.signal == SIGKILL);
