@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/checkpoint.hpp"
+#include "dem/state.hpp"
 #include "dem/contact_bond.hpp"
 #include "dem/contact_linear.hpp"
 #include "dem/energy.hpp"

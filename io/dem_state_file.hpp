@@ -5,7 +5,7 @@
 #include <string>
 
 #include "io/hdf5_file.hpp"
-#include "dem/checkpoint.hpp"
+#include "dem/state.hpp"
 
 namespace flexmem::io {
 

@@ -10,7 +10,7 @@
 #include "triaxial/boundary_state.hpp"
 #include "triaxial/cell.hpp"
 #include "triaxial/output.hpp"
-#include "dem/checkpoint.hpp"
+#include "dem/state.hpp"
 
 namespace flexmem::triaxial {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Random loose packing of spheres in a cylinder: radii uniform in [r_min, r_max] from a seed,
 // placed by random sequential addition (no overlaps with each other or the walls). The
-// radius-expansion step that densifies the packing runs in the DEM time loop (coupling/triaxial).
+// radius-expansion step that densifies the packing runs in the DEM time loop (triaxial/specimen_stages.cpp).
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,6 @@
 // The bonded-ball membrane relaxed dynamically by the DEM engine (mesh edges as linear
 // contact bonds, Eq. 25) converges to the static CHOLMOD solution of the same bond network
-// (coupling/verification, an independent linear solver with ball rotations).
+// (verification/load_cases, an independent linear solver with ball rotations).
 #include <catch2/catch.hpp>
 
 #include <cmath>

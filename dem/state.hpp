@@ -1,6 +1,6 @@
 #pragma once
 // The complete state of a DemSystem as plain data: DemSystem::get_state() takes it out,
-// DemSystem(state) / put_state() puts it back, coupling/checkpoint_io writes it to HDF5.
+// DemSystem(state) / put_state() puts it back, io/dem_state_file writes it to HDF5.
 // A run restarted from it is bitwise identical to one that did not stop.
 #include <Eigen/Core>
 #include <cstdint>
