@@ -7,8 +7,9 @@
 
 namespace flexmem::apps {
 
-void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_help) {
+void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_help, const std::string& out_help) {
   cmd.add_option("case", o.case_file, case_help)->check(CLI::ExistingFile);
+  cmd.add_option("--out,-o", o.out, out_help)->capture_default_str();
   cmd.add_flag("--quick", o.quick, "small fast version: ~150 particles, to at most 3 % axial strain");
   cmd.add_flag("--no-plots", o.no_plots, "do not draw the figures (scripts/plot_triaxial.py)");
   cmd.add_flag("--quiet,-q", o.quiet, "no progress lines");

@@ -11,12 +11,14 @@ namespace flexmem::apps {
 
 struct CaseOptions {
   std::string case_file;
+  std::string out;   // output folder
   bool quick = false, no_plots = false, quiet = false;
   int threads = -1;  // -1: the case's run.threads
 };
 
-// Registers CASE.toml (described by `case_help`), --quick, --no-plots, --quiet/-q and --threads.
-void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_help);
+// Registers CASE.toml (described by `case_help`), --out/-o (default o.out, described by
+// `out_help`), --quick, --no-plots, --quiet/-q and --threads.
+void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_help, const std::string& out_help);
 
 // The case file (or the built-in default) with --quick and --threads applied.
 triaxial::TriaxialCase load_case(const CaseOptions& o);

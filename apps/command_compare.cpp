@@ -13,7 +13,7 @@ namespace flexmem::apps {
 namespace {
 
 struct CompareCommandOptions : CaseOptions {
-  std::string out = "compare-out";
+  CompareCommandOptions() { out = "compare-out"; }
   std::string boundaries = "rigid,ball,fem";
 };
 
@@ -57,10 +57,9 @@ void add_compare_command(CLI::App& app) {
       "Triaxial test with several lateral boundaries on one consolidated specimen (consolidated once, each boundary\n"
       "continues from that checkpoint); writes DIR/compare.csv and overlay figures. Run it again to continue after an\n"
       "interruption.");
-  add_case_options(*cmd, *o, "TOML case file (cases/*.toml); its test.boundary is ignored");
+  add_case_options(*cmd, *o, "TOML case file (cases/*.toml); its test.boundary is ignored",
+                   "output folder: consolidated/, one folder per boundary, compare.csv, overlay PNGs");
   cmd->add_option("--boundaries", o->boundaries, "comma-separated list of rigid, ball, fem")->capture_default_str();
-  cmd->add_option("--out,-o", o->out, "output folder: consolidated/, one folder per boundary, compare.csv, overlay PNGs")
-      ->capture_default_str();
   cmd->callback([o] { run(*o); });
 }
 

@@ -14,7 +14,7 @@ namespace flexmem::apps {
 namespace {
 
 struct TriaxialCommandOptions : CaseOptions {
-  std::string out = "triaxial-out";
+  TriaxialCommandOptions() { out = "triaxial-out"; }
   std::string resume;
   bool print_case = false;
   long long stop_after_steps = -1;
@@ -69,9 +69,7 @@ void add_triaxial_command(CLI::App& app) {
       "Drained DEM triaxial test with a bonded-ball membrane, an FEM membrane or a rigid wall (paper §5-§8); with no\n"
       "CASE.toml the"
       " built-in default case (T1, ball membrane, small specimen). Keys: cases/README.md.");
-  add_case_options(*cmd, *o, "TOML case file (cases/*.toml)");
-  cmd->add_option("--out,-o", o->out, "output folder (history.csv, triaxial.h5, triaxial.xdmf, checkpoint.h5, PNGs)")
-      ->capture_default_str();
+  add_case_options(*cmd, *o, "TOML case file (cases/*.toml)", "output folder (history.csv, triaxial.h5, triaxial.xdmf, checkpoint.h5, PNGs)");
   cmd->add_option("--resume", o->resume, "continue the interrupted run in this folder")->check(CLI::ExistingDirectory);
   cmd->add_flag("--print-case", o->print_case, "print the resolved case (every key) as TOML and exit");
   cmd->add_option("--stop-after-steps", o->stop_after_steps, "testing: checkpoint and stop after this many steps")
