@@ -20,6 +20,7 @@
 #include "triaxial/case.hpp"
 #include "triaxial/cell.hpp"
 #include "triaxial/output.hpp"
+#include "triaxial/voronoi_volume.hpp"
 
 namespace flexmem::triaxial {
 
@@ -69,6 +70,9 @@ class LateralBoundary {
   virtual BoundaryVolumes volumes() const = 0;
   // sigma_3 the boundary exerts on the specimen, Pa, with the row's volumes and platen distance.
   virtual double sigma3_measured(const BoundaryVolumes& volumes, double height) const = 0;
+  // Radical Voronoi cells of the specimen spheres between the platens, closed by this boundary.
+  virtual VoronoiVolume voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
+                                      const CoreRegion& core) const = 0;
   // Kinetic energy of the boundary's own nodes beyond the DEM particles, J.
   virtual double kinetic_energy() const { return 0.0; }
   // Membrane node positions (snapshots, profile, barrelling); empty without a membrane.

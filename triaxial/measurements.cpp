@@ -29,7 +29,26 @@ TriaxialRun::ContactSets TriaxialRun::contact_sets() const {
   return out;
 }
 
-HistoryRow TriaxialRun::measure() const {
+VoronoiVolume TriaxialRun::voronoi_cells() {
+  const auto& P = sys_->particles();
+  const int n = st_.cell.specimen;
+  const std::vector<Vec3> centres(P.position.begin(), P.position.begin() + n);
+  const std::vector<double> radii(P.radius.begin(), P.radius.begin() + n);
+  const double radius = 0.5 * case_.specimen.diameter, d_max = 2.0 * case_.specimen.radius_max;
+  try {
+    // A specimen narrower than 4 d_max (the --quick ones) has no core region: porosity NaN.
+    const CoreRegion core = radius > 2.0 * d_max ? default_core_region(radius, bottom_z(), top_z(), d_max) : CoreRegion{};
+    return boundary_->voronoi_cells(centres, radii, core);
+  } catch (const Error& e) {
+    if (!voronoi_noted_) note("warning: no Voronoi volume from step " + std::to_string(sys_->step_count()) + " on: " + e.what());
+    voronoi_noted_ = true;
+    VoronoiVolume none;
+    none.total = none.core_porosity = nan;
+    return none;
+  }
+}
+
+HistoryRow TriaxialRun::measure() {
   HistoryRow r;
   r.stage = st_.stage;
   r.step = static_cast<double>(sys_->step_count());
@@ -48,6 +67,9 @@ HistoryRow TriaxialRun::measure() const {
     radius_sum += P.radius[i];
   }
   r.porosity = 1.0 - solid / vol.divergence;
+  const VoronoiVolume cells = voronoi_cells();
+  r.volume_voronoi = cells.total;
+  r.core_porosity_voronoi = cells.core_porosity;
   const dem::WallLoad top = sys_->plane_wall_load(st_.cell.top), bottom = sys_->plane_wall_load(st_.cell.bottom);
   r.top_force = top.normal_force;
   r.bottom_force = bottom.normal_force;
@@ -88,11 +110,13 @@ HistoryRow TriaxialRun::measure() const {
     r.axial_strain = triaxial::axial_strain(st_.H0, h);
     r.volumetric_strain = triaxial::volumetric_strain(st_.V0, vol.divergence);
     r.volumetric_strain_radial = triaxial::volumetric_strain(st_.V0_radial, vol.radial);
+    const bool cells_ok = std::isfinite(st_.V0_voronoi) && std::isfinite(cells.total);
+    r.volumetric_strain_voronoi = cells_ok ? triaxial::volumetric_strain(st_.V0_voronoi, cells.total) : nan;
     // Inertial number I = gamma_dot d sqrt(rho / p) with gamma_dot = 2 v / H.
     const double d = 2.0 * radius_sum / std::max(1, n);
     r.inertial_number = 2.0 * case_.test.platen_speed / h * d * std::sqrt(case_.specimen.density / std::max(r.p, 1e-30));
   } else {
-    r.axial_strain = r.volumetric_strain = r.volumetric_strain_radial = r.inertial_number = nan;
+    r.axial_strain = r.volumetric_strain = r.volumetric_strain_radial = r.volumetric_strain_voronoi = r.inertial_number = nan;
   }
   const std::vector<Vec3> membrane = boundary_->membrane_positions();
   r.barrelling = membrane.empty() ? 0.0 : triaxial::barrelling(profile(membrane));

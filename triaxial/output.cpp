@@ -93,7 +93,8 @@ const std::vector<std::string>& history_columns() {
       "fabric_1", "fabric_2", "fabric_3", "fabric_zz", "anisotropy_a",
       "unbalanced_ratio", "inertial_number", "barrelling",
       "top_force_N", "bottom_force_N", "kinetic_energy_J",
-      "wall_stress_top_Pa", "wall_stress_bottom_Pa", "wall_stress_lateral_Pa"};
+      "wall_stress_top_Pa", "wall_stress_bottom_Pa", "wall_stress_lateral_Pa",
+      "volume_voronoi_m3", "volumetric_strain_voronoi", "core_porosity_voronoi"};
   return columns;
 }
 
@@ -105,7 +106,8 @@ std::vector<double> HistoryRow::values() const {
           fabric_1, fabric_2, fabric_3, fabric_zz, anisotropy,
           unbalanced_ratio, inertial_number, barrelling,
           top_force, bottom_force, kinetic_energy,
-          wall_stress_top, wall_stress_bottom, wall_stress_lateral};
+          wall_stress_top, wall_stress_bottom, wall_stress_lateral,
+          volume_voronoi, volumetric_strain_voronoi, core_porosity_voronoi};
 }
 
 namespace {
@@ -120,7 +122,8 @@ HistoryRow row_from_values(const std::vector<double>& v) {
                     &r.fabric_1, &r.fabric_2, &r.fabric_3, &r.fabric_zz, &r.anisotropy,
                     &r.unbalanced_ratio, &r.inertial_number, &r.barrelling,
                     &r.top_force, &r.bottom_force, &r.kinetic_energy,
-                    &r.wall_stress_top, &r.wall_stress_bottom, &r.wall_stress_lateral})
+                    &r.wall_stress_top, &r.wall_stress_bottom, &r.wall_stress_lateral,
+                    &r.volume_voronoi, &r.volumetric_strain_voronoi, &r.core_porosity_voronoi})
     *f = v[k++];
   return r;
 }

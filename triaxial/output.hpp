@@ -32,6 +32,8 @@ struct HistoryRow {
   double unbalanced_ratio = 0, inertial_number = 0, barrelling = 0;
   double top_force = 0, bottom_force = 0, kinetic_energy = 0;  // N, N, J
   double wall_stress_top = 0, wall_stress_bottom = 0, wall_stress_lateral = 0;  // Pa (servo stages)
+  // Radical Voronoi cells (voronoi_volume.hpp): their total, its strain, the core region's porosity.
+  double volume_voronoi = 0, volumetric_strain_voronoi = 0, core_porosity_voronoi = 0;  // m^3, -, -
 
   std::vector<double> values() const;  // in column order, stage as its number
 };

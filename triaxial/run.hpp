@@ -83,7 +83,10 @@ class TriaxialRun {
     std::vector<std::array<int, 2>> pairs;
   };
   ContactSets contact_sets() const;
-  HistoryRow measure() const;
+  HistoryRow measure();
+  // The specimen's radical Voronoi cells in the boundary, core = default_core_region of the case's
+  // specimen radius; total and porosity NaN (and a note, once) where they cannot be made.
+  VoronoiVolume voronoi_cells();
   triaxial::MembraneProfile profile(const std::vector<Vec3>& membrane) const;
   Snapshot take_snapshot(double strain) const;
   // A specimen particle outside the boundary (or platens) means the boundary failed: stop.
@@ -114,6 +117,7 @@ class TriaxialRun {
   Clock::time_point start_time_, last_checkpoint_, last_progress_, stage_clock_ = Clock::now();
   int stage_builds_ = 0;
   int guarded_builds_ = -1;  // neighbour-list builds when the time step was last guarded
+  bool voronoi_noted_ = false;  // a failed Voronoi tessellation is noted once per process
   std::int64_t progress_step_ = 0, origin_step_ = -1, polls_ = 0;
   double progress_strain_ = 0.0;
 };

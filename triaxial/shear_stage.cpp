@@ -19,6 +19,7 @@ void TriaxialRun::begin_shear() {
   const BoundaryVolumes vol = boundary_->volumes();
   st_.V0 = vol.divergence;
   st_.V0_radial = vol.radial;
+  st_.V0_voronoi = voronoi_cells().total;
   st_.next_output = 0.0;
   st_.next_snapshot = 0;
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <functional>
 #include <optional>
 #include <string>
@@ -404,11 +405,14 @@ VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<do
       out.core_cells += volume[i];
     }
   }
-  if (out.core_particles == 0) {
+  if (!core.defined()) {
+    out.core_porosity = std::numeric_limits<double>::quiet_NaN();
+  } else if (out.core_particles == 0) {
     throw Error(kWhat + ": no particle centre lies in the core (radius " + value_text(core.radius) +
                 " m, z = " + value_text(core.z_lo) + " .. " + value_text(core.z_hi) + " m)");
+  } else {
+    out.core_porosity = 1.0 - out.core_solid / out.core_cells;
   }
-  out.core_porosity = 1.0 - out.core_solid / out.core_cells;
   if (with_cell_volumes) out.cell_volumes = std::move(volume);
   return out;
 }
@@ -436,7 +440,7 @@ VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vecto
   const Inside inside = [&](const Point& x) { return polygon.point_inside(x.x(), x.y(), x.z()); };
   const std::string name = "the rigid wall (radius " + value_text(wall.radius) + " m)";
   check_inside(centres, bottom_z, top_z, unit, inside, name);
-  check_core(core, bottom_z, top_z, unit, inside, name);
+  if (core.defined()) check_core(core, bottom_z, top_z, unit, inside, name);
   const double corner = wall.radius / std::cos(M_PI / wall.sides) / unit;  // polygon circumradius
   const Box box(Point(-corner, -corner, bottom_z / unit), Point(corner, corner, top_z / unit));
   const CellVolume cut = [&](voro::voronoicell& c, const Point& p) {
@@ -455,7 +459,7 @@ VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vecto
   const Inside inside = [&](const Point& x) { return surface.inside(x); };
   const std::string name = "the membrane's contact surface";
   check_inside(centres, bottom_z, top_z, unit, inside, name);
-  check_core(core, bottom_z, top_z, unit, inside, name);
+  if (core.defined()) check_core(core, bottom_z, top_z, unit, inside, name);
   // The facets' bounding box, a hair wider: voro++ drops a particle on the container's far edge.
   const Box& b = surface.bounds();
   const Point margin(1e-9 * b.sizes().x(), 1e-9 * b.sizes().y(), 0.0);

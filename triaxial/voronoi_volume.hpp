@@ -37,11 +37,13 @@ struct ContactSurface {
   double offset = 0.0;  // m, >= 0 (the membrane ball radius for a bonded-ball membrane)
 };
 
-// The region whose Voronoi porosity is reported: a cylinder around the z axis.
+// The region whose Voronoi porosity is reported: a cylinder around the z axis. The default (radius
+// 0) is no core: the porosity comes back NaN.
 struct CoreRegion {
   double radius = 0.0;  // m
   double z_lo = 0.0;    // m
   double z_hi = 0.0;    // m
+  bool defined() const { return radius != 0.0; }
 };
 
 // Default core: radius R - 2 d_max between a quarter and three quarters of the height, so that

@@ -68,6 +68,15 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   // The rigid wall's servo keeps sigma_3 while shearing.
   CHECK(rec.history.back().wall_stress_lateral == Approx(target).epsilon(0.15));
   CHECK(rec.history.back().q > 0.0);
+  // Voronoi cells tile the walled cylinder: their total is pi R^2 H (to the 4096-gon's 2e-7), and
+  // while shearing the core's cells hold its spheres at a porosity between dense and loose packing.
+  for (const HistoryRow& r : rec.history) {
+    CHECK(r.volume_voronoi == Approx(r.volume_divergence).epsilon(1e-6));
+    if (r.stage != TriaxialStage::shear) continue;
+    CHECK(r.core_porosity_voronoi > 0.3);
+    CHECK(r.core_porosity_voronoi < 0.7);
+  }
+  CHECK(first_shear_row(rec)->volumetric_strain_voronoi == 0.0);
 }
 
 TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
@@ -86,6 +95,8 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
   CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
   CHECK(start->volume_radial == Approx(start->volume_divergence).epsilon(1e-9));  // signed Eqs. 28, 29: one closed surface
+  // Voronoi cells closed by the same contact surface tile the volume Eq. 28 integrates.
+  CHECK(rec.history.back().volume_voronoi == Approx(rec.history.back().volume_divergence).epsilon(1e-9));
   REQUIRE(rec.snapshots.size() == 2);
   CHECK(rec.snapshots[0].membrane_position.size() == static_cast<std::size_t>(a.membrane_balls));
   // Particles get explicit vertex cells: without connectivity ParaView's XDMF reader shows none.

@@ -39,6 +39,13 @@ BoundaryVolumes MembraneBoundary::volumes() const {
   return {sv.divergence, sv.radial_polyhedron, sv.divergence / (zt - zb)};
 }
 
+// Closed by the same contact surface as Eq. 28, so the total equals the divergence volume.
+VoronoiVolume MembraneBoundary::voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
+                                              const CoreRegion& core) const {
+  const std::vector<Eigen::Vector3d> nodes = membrane_positions();
+  return voronoi_volume(centres, radii, bottom(), top(), ContactSurface{triangles_, nodes, surface_offset()}, core);
+}
+
 double MembraneBoundary::sigma3_measured(const BoundaryVolumes& v, double height) const {
   const double lateral = 2.0 * std::sqrt(M_PI * v.cross_section) * height;  // 2 pi R_mean H
   return outward_contact_force() / lateral;

@@ -18,6 +18,8 @@ class MembraneBoundary : public LateralBoundary {
   void before_step(TriaxialStage s, std::int64_t stage_step) override;
   void before_row(TriaxialStage s) override;
   BoundaryVolumes volumes() const override;
+  VoronoiVolume voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
+                              const CoreRegion& core) const override;
   double sigma3_measured(const BoundaryVolumes& volumes, double height) const override;
   BoundaryState save() const override;
   void restore(const BoundaryState& state) override;

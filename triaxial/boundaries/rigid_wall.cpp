@@ -22,6 +22,12 @@ BoundaryVolumes RigidWall::volumes() const {
   return {a * h, a * h, a};
 }
 
+VoronoiVolume RigidWall::voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
+                                       const CoreRegion& core) const {
+  const RigidCylinder wall{wall_radius(ctx_.dem, ctx_.cell)};
+  return voronoi_volume(centres, radii, bottom_z(ctx_.dem, ctx_.cell), top_z(ctx_.dem, ctx_.cell), wall, core);
+}
+
 double RigidWall::sigma3_measured(const BoundaryVolumes&, double) const {
   dem::DemSystem& d = ctx_.dem;
   const int k = ctx_.cell.cylinder;

@@ -18,6 +18,8 @@ class RigidWall final : public LateralBoundary {
   double critical_time_step() override { return ctx_.dem.critical_time_step(); }
 
   BoundaryVolumes volumes() const override;
+  VoronoiVolume voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
+                              const CoreRegion& core) const override;
   double sigma3_measured(const BoundaryVolumes& volumes, double height) const override;
   double containment_radius() const override { return wall_radius(ctx_.dem, ctx_.cell); }
 
