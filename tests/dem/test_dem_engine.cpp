@@ -43,10 +43,6 @@ DemSystem make_box(int threads, int n = 300, std::uint32_t seed = 5) {
   return sys;
 }
 
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
-}
-
 }  // namespace
 
 TEST_CASE("neighbour list holds exactly the pairs within r_i + r_j + skin", "[dem][neighbours]") {

@@ -6,10 +6,13 @@
 
 #include "io/dem_state_file.hpp"
 #include "dem/system.hpp"
+#include "tests/support/dem_engine_fixtures.hpp"
 
 using namespace flexmem;
 using namespace flexmem::dem;
 using namespace flexmem::io;
+
+using flexmem::dem::testing::same_bits;
 
 namespace {
 
@@ -59,10 +62,6 @@ DemSystem make_case() {
   top.servo.max_velocity = 0.05;
   sys.add_plane_wall(top);
   return sys;
-}
-
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
 }  // namespace
