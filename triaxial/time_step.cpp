@@ -43,7 +43,7 @@ void TriaxialRun::guard_time_step() {
   const double critical = critical_time_step();
   if (st_.dt <= guard_margin * critical) return;
   if (case_.run.timestep > 0.0) {
-    throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s is above the stable limit: 0.9 x the critical estimate " +
+    throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s is above the stable limit: " + fmt("%.2g", guard_margin) + " x the critical estimate " +
                 fmt("%.6g", critical) + " s at step " + std::to_string(sys_->step_count()) + "; use a smaller value or 0 (automatic)");
   }
   st_.dt = std::min(case_.run.timestep_fraction, guard_refit) * critical;
