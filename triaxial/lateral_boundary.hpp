@@ -77,6 +77,8 @@ class LateralBoundary {
   virtual double kinetic_energy() const { return 0.0; }
   // Membrane node positions (snapshots, profile, barrelling); empty without a membrane.
   virtual std::vector<Eigen::Vector3d> membrane_positions() const { return {}; }
+  // Force the specimen exerts on each membrane node through contact, N (snapshot fields); empty without a membrane.
+  virtual std::vector<Eigen::Vector3d> membrane_contact_forces() const { return {}; }
   // A specimen particle centre farther from the axis than this + radius_max has escaped, m.
   virtual double containment_radius() const = 0;
   // Checks of the boundary itself at output rows; throws flexmem::Error, may note.

@@ -17,10 +17,10 @@ namespace flexmem::triaxial {
 using namespace triaxial_detail;
 using dem::Vec3;
 
-TriaxialRun::ContactSets TriaxialRun::contact_sets() const {
+TriaxialRun::ContactSets TriaxialRun::contact_sets(const std::vector<dem::ContactView>& contacts) const {
   ContactSets out;
   const int n = st_.cell.specimen;
-  for (const dem::ContactView& c : sys_->contacts()) {
+  for (const dem::ContactView& c : contacts) {
     if (c.i >= n || c.j >= n) continue;
     out.normals.push_back(c.normal);
     out.normal_forces.push_back(c.normal_force);
@@ -80,7 +80,7 @@ HistoryRow TriaxialRun::measure() {
   // sigma_1 from the mean platen force over the mean cross-section V / H (the lab's area correction).
   r.sigma1 = 0.5 * (top.normal_force + bottom.normal_force) / r.cross_section;
   r.sigma3_applied = case_.test.confining_stress;
-  const ContactSets cs = contact_sets();
+  const ContactSets cs = contact_sets(sys_->contacts());
   r.sigma3_measured = boundary_->sigma3_measured(vol, h);
   r.q = triaxial::deviator_stress(r.sigma1, r.sigma3_applied);
   r.p = triaxial::mean_stress(r.sigma1, r.sigma3_applied);
@@ -137,10 +137,19 @@ Snapshot TriaxialRun::take_snapshot(double strain) const {
   s.particle_position.assign(P.position.begin(), P.position.begin() + n);
   s.particle_velocity.assign(P.velocity.begin(), P.velocity.begin() + n);
   s.particle_radius.assign(P.radius.begin(), P.radius.begin() + n);
-  const ContactSets cs = contact_sets();
+  const std::vector<dem::ContactView> contacts = sys_->contacts();
+  const ContactSets cs = contact_sets(contacts);
   s.contact_pairs = cs.pairs;
   s.contact_normal_force = cs.normal_forces;
+  s.particles = particle_fields(contacts, P.position, P.radius, n, record_.shear_start_particles);
   s.membrane_position = boundary_->membrane_positions();
+  // Older checkpoints lack the installed membrane: no membrane fields then.
+  if (!s.membrane_position.empty() && record_.membrane_reference.size() == s.membrane_position.size()) {
+    const MembraneParameters& mp = case_.membrane;
+    s.membrane = membrane_fields(record_.membrane_triangles, record_.membrane_reference, record_.shear_start_membrane,
+                                 s.membrane_position, boundary_->membrane_contact_forces(),
+                                 {mp.young_modulus, mp.poisson, mp.thickness});
+  }
   if (!s.membrane_position.empty()) {
     const triaxial::MembraneProfile pr = profile(s.membrane_position);
     s.profile_z = pr.z;

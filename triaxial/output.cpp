@@ -62,6 +62,52 @@ std::string snapshot_group(const std::string& group, std::size_t k) {
   return group + "/snapshots/" + name;
 }
 
+// Optional datasets: written only when non-empty, read back empty when absent (files of older versions).
+void write_vectors(io::H5File& f, const std::string& path, const std::vector<Eigen::Vector3d>& v) {
+  if (!v.empty()) f.write(path, flatten(v), {v.size(), 3});
+}
+void write_scalars(io::H5File& f, const std::string& path, const std::vector<double>& v) {
+  if (!v.empty()) f.write(path, v);
+}
+std::vector<Eigen::Vector3d> read_vectors(const io::H5File& f, const std::string& path) {
+  return f.exists(path) ? unflatten(f.read_doubles(path)) : std::vector<Eigen::Vector3d>{};
+}
+std::vector<double> read_scalars(const io::H5File& f, const std::string& path) {
+  return f.exists(path) ? f.read_doubles(path) : std::vector<double>{};
+}
+
+// Per-triangle membrane fields by dataset name, in file order.
+std::vector<std::pair<const char*, std::vector<double> MembraneFields::*>> triangle_fields() {
+  return {{"strain_major", &MembraneFields::strain_major},   {"strain_minor", &MembraneFields::strain_minor},
+          {"strain_hoop", &MembraneFields::strain_hoop},     {"strain_axial", &MembraneFields::strain_axial},
+          {"tension_major", &MembraneFields::tension_major}, {"tension_minor", &MembraneFields::tension_minor},
+          {"tension_hoop", &MembraneFields::tension_hoop},   {"tension_axial", &MembraneFields::tension_axial}};
+}
+
+void write_fields(io::H5File& f, const std::string& sg, const Snapshot& s) {
+  const ParticleFields& p = s.particles;
+  write_vectors(f, sg + "/particles/displacement_shear", p.displacement_shear);
+  if (!p.contact_count.empty()) f.write(sg + "/particles/contact_count", p.contact_count);
+  write_scalars(f, sg + "/particles/mean_stress", p.mean_stress);
+  const MembraneFields& m = s.membrane;
+  write_vectors(f, sg + "/membrane/displacement_install", m.displacement_install);
+  write_vectors(f, sg + "/membrane/displacement_shear", m.displacement_shear);
+  write_scalars(f, sg + "/membrane/contact_pressure", m.contact_pressure);
+  for (const auto& [name, field] : triangle_fields()) write_scalars(f, sg + "/membrane/" + name, m.*field);
+}
+
+void read_fields(const io::H5File& f, const std::string& sg, Snapshot& s) {
+  ParticleFields& p = s.particles;
+  p.displacement_shear = read_vectors(f, sg + "/particles/displacement_shear");
+  if (f.exists(sg + "/particles/contact_count")) p.contact_count = f.read_int64(sg + "/particles/contact_count");
+  p.mean_stress = read_scalars(f, sg + "/particles/mean_stress");
+  MembraneFields& m = s.membrane;
+  m.displacement_install = read_vectors(f, sg + "/membrane/displacement_install");
+  m.displacement_shear = read_vectors(f, sg + "/membrane/displacement_shear");
+  m.contact_pressure = read_scalars(f, sg + "/membrane/contact_pressure");
+  for (const auto& [name, field] : triangle_fields()) m.*field = read_scalars(f, sg + "/membrane/" + name);
+}
+
 std::string number(double v) {
   if (std::isnan(v)) return "nan";
   char buf[32];
@@ -167,6 +213,9 @@ void write_record(io::H5File& f, const std::string& group, const TriaxialRecord&
   f.write_attribute(g + "/history/table", "columns", join(history_columns(), ","));
   f.write_attribute(g + "/history/table", "stages", std::string("0 generate, 1 consolidate, 2 install, 3 release, 4 shear, 5 done, 6 consolidated"));
   f.write(g + "/membrane/triangles", flatten_ints(rec.membrane_triangles), {rec.membrane_triangles.size(), 3});
+  write_vectors(f, g + "/membrane/reference", rec.membrane_reference);
+  write_vectors(f, g + "/shear_start/particles", rec.shear_start_particles);
+  write_vectors(f, g + "/shear_start/membrane", rec.shear_start_membrane);
   f.write_attribute(g + "/snapshots", "count", static_cast<std::int64_t>(rec.snapshots.size()));
   for (std::size_t k = 0; k < rec.snapshots.size(); ++k) {
     const Snapshot& s = rec.snapshots[k];
@@ -187,6 +236,7 @@ void write_record(io::H5File& f, const std::string& group, const TriaxialRecord&
     f.write(sg + "/pdf/density", s.pdf_density);
     f.write(sg + "/profile/z", s.profile_z);
     f.write(sg + "/profile/radius", s.profile_radius);
+    write_fields(f, sg, s);
   }
 }
 
@@ -208,6 +258,9 @@ TriaxialRecord read_record(const io::H5File& f, const std::string& group) {
   for (std::size_t r = 0; r * cols < table.size(); ++r)
     rec.history.push_back(row_from_values(std::vector<double>(table.begin() + r * cols, table.begin() + (r + 1) * cols)));
   rec.membrane_triangles = unflatten_ints<3>(f.read_int64(g + "/membrane/triangles"));
+  rec.membrane_reference = read_vectors(f, g + "/membrane/reference");
+  rec.shear_start_particles = read_vectors(f, g + "/shear_start/particles");
+  rec.shear_start_membrane = read_vectors(f, g + "/shear_start/membrane");
   const std::int64_t count = f.read_attribute_int64(g + "/snapshots", "count");
   for (std::int64_t k = 0; k < count; ++k) {
     const std::string sg = snapshot_group(g, static_cast<std::size_t>(k));
@@ -225,6 +278,7 @@ TriaxialRecord read_record(const io::H5File& f, const std::string& group) {
     s.pdf_density = f.read_doubles(sg + "/pdf/density");
     s.profile_z = f.read_doubles(sg + "/profile/z");
     s.profile_radius = f.read_doubles(sg + "/profile/radius");
+    read_fields(f, sg, s);
     rec.snapshots.push_back(std::move(s));
   }
   return rec;
@@ -239,6 +293,15 @@ std::string triaxial_xdmf(const TriaxialRecord& rec, const std::string& h5) {
     x << "\" NumberType=\"" << type << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << h5 << ":" << path
       << "</DataItem>\n";
   };
+  // A field with one value (or vector) per point or cell; absent (empty) fields are left out.
+  auto attribute = [&](const std::string& name, const std::string& path, std::size_t count, int cols, const char* center,
+                       std::size_t expected, const char* type = "Float") {
+    if (count == 0 || count != expected) return;
+    x << "      <Attribute Name=\"" << name << "\" AttributeType=\"" << (cols == 3 ? "Vector" : "Scalar") << "\" Center=\""
+      << center << "\">\n";
+    item(path, count, cols, type, 8);
+    x << "      </Attribute>\n";
+  };
   // Particles: points carrying their radius (ParaView: Point Gaussian with "radius" as scale array, or Glyph).
   x << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (std::size_t k = 0; k < rec.snapshots.size(); ++k) {
@@ -252,11 +315,14 @@ std::string triaxial_xdmf(const TriaxialRecord& rec, const std::string& h5) {
     x << "      </Topology>\n";
     x << "      <Geometry GeometryType=\"XYZ\">\n";
     item(sg + "/particles/position", n, 3, "Float", 8);
-    x << "      </Geometry>\n      <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n";
-    item(sg + "/particles/radius", n, 1, "Float", 8);
-    x << "      </Attribute>\n      <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";
-    item(sg + "/particles/velocity", n, 3, "Float", 8);
-    x << "      </Attribute>\n    </Grid>\n";
+    x << "      </Geometry>\n";
+    attribute("radius", sg + "/particles/radius", n, 1, "Node", n);
+    attribute("velocity", sg + "/particles/velocity", n, 3, "Node", n);
+    const ParticleFields& p = s.particles;
+    attribute("displacement_shear", sg + "/particles/displacement_shear", p.displacement_shear.size(), 3, "Node", n);
+    attribute("contact_count", sg + "/particles/contact_count", p.contact_count.size(), 1, "Node", n, "Int");
+    attribute("mean_stress", sg + "/particles/mean_stress", p.mean_stress.size(), 1, "Node", n);
+    x << "    </Grid>\n";
   }
   x << "  </Grid>\n";
   if (!rec.membrane_triangles.empty()) {
@@ -269,7 +335,15 @@ std::string triaxial_xdmf(const TriaxialRecord& rec, const std::string& h5) {
       item("/membrane/triangles", rec.membrane_triangles.size(), 3, "Int", 8);
       x << "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n";
       item(sg + "/membrane/position", s.membrane_position.size(), 3, "Float", 8);
-      x << "      </Geometry>\n    </Grid>\n";
+      x << "      </Geometry>\n";
+      const MembraneFields& m = s.membrane;
+      const std::size_t nodes = s.membrane_position.size(), cells = rec.membrane_triangles.size();
+      attribute("displacement_install", sg + "/membrane/displacement_install", m.displacement_install.size(), 3, "Node", nodes);
+      attribute("displacement_shear", sg + "/membrane/displacement_shear", m.displacement_shear.size(), 3, "Node", nodes);
+      attribute("contact_pressure", sg + "/membrane/contact_pressure", m.contact_pressure.size(), 1, "Node", nodes);
+      for (const auto& [name, field] : triangle_fields())
+        attribute(name, sg + "/membrane/" + name, (m.*field).size(), 1, "Cell", cells);
+      x << "    </Grid>\n";
     }
     x << "  </Grid>\n";
   }

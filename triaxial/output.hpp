@@ -11,6 +11,8 @@
 
 #include "io/append_file.hpp"
 #include "io/hdf5_file.hpp"
+#include "triaxial/membrane_fields.hpp"
+#include "triaxial/particle_fields.hpp"
 
 namespace flexmem::triaxial {
 
@@ -51,6 +53,9 @@ struct Snapshot {
   std::vector<Eigen::Vector3d> membrane_position;  // empty for the rigid boundary
   std::vector<double> pdf_edges, pdf_density;      // Fig. 10
   std::vector<double> profile_z, profile_radius;   // barrelling
+  // Fields for ParaView; a part is empty where it is not known (before shear, no membrane, older files).
+  ParticleFields particles;
+  MembraneFields membrane;
 };
 
 // Everything the run has produced so far (kept in memory; the HDF5 file is rewritten whole).
@@ -60,6 +65,8 @@ struct TriaxialRecord {
   std::vector<Snapshot> snapshots;
   std::vector<std::array<int, 3>> membrane_triangles;  // indices into Snapshot::membrane_position
   double membrane_ball_radius = 0.0;
+  std::vector<Eigen::Vector3d> membrane_reference;  // m, the membrane nodes as installed (stress-free)
+  std::vector<Eigen::Vector3d> shear_start_particles, shear_start_membrane;  // m, at the start of shear
   std::vector<std::string> notes;                      // time step report, warnings, summary lines
 };
 

@@ -82,7 +82,7 @@ class TriaxialRun {
     std::vector<double> normal_forces;
     std::vector<std::array<int, 2>> pairs;
   };
-  ContactSets contact_sets() const;
+  ContactSets contact_sets(const std::vector<dem::ContactView>& contacts) const;  // specimen-specimen only
   HistoryRow measure();
   // The specimen's radical Voronoi cells in the boundary, core = default_core_region of the case's
   // specimen radius; total and porosity NaN (and a note, once) where they cannot be made.

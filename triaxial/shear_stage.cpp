@@ -16,6 +16,9 @@ void TriaxialRun::begin_shear() {
   choose_time_step("shearing");
   start_stage(TriaxialStage::shear);
   st_.H0 = top_z() - bottom_z();
+  const auto& x = sys_->particles().position;
+  record_.shear_start_particles.assign(x.begin(), x.begin() + st_.cell.specimen);
+  record_.shear_start_membrane = boundary_->membrane_positions();
   const BoundaryVolumes vol = boundary_->volumes();
   st_.V0 = vol.divergence;
   st_.V0_radial = vol.radial;

@@ -181,6 +181,7 @@ bool TriaxialRun::start_boundary() {
   const Installation in = boundary_->install();
   record_.membrane_triangles = in.triangles;
   record_.membrane_ball_radius = in.ball_radius;
+  record_.membrane_reference = boundary_->membrane_positions();
   if (!in.settles) {
     begin_shear();
     return true;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "io/hdf5_file.hpp"
@@ -43,6 +44,56 @@ void check_resumed_run(const std::filesystem::path& parts, const std::filesystem
   REQUIRE(rb.snapshots.size() == ra.snapshots.size());
   CHECK(rb.snapshots.back().particle_position == ra.snapshots.back().particle_position);
   CHECK(rb.snapshots.back().membrane_position == ra.snapshots.back().membrane_position);
+}
+
+// Every field of the snapshots is named in triaxial.xdmf, which parses and matches the HDF5 shapes
+// (tests/support/xdmf_fields.py); the membrane's contact pressure balances the applied pressure.
+void check_fields(const std::filesystem::path& dir, const TriaxialRecord& rec, const TriaxialCase& c) {
+  const std::string command = "/usr/bin/python3 " FLEXMEM_SOURCE_DIR "/tests/support/xdmf_fields.py " + (dir / "triaxial.xdmf").string();
+  std::FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string listed;
+  char buffer[256];
+  while (std::fgets(buffer, sizeof buffer, pipe)) listed += buffer;
+  CHECK(pclose(pipe) == 0);
+  for (const char* line : {"particles radius Node", "particles velocity Node", "particles displacement_shear Node",
+                           "particles contact_count Node", "particles mean_stress Node", "membrane displacement_install Node",
+                           "membrane displacement_shear Node", "membrane contact_pressure Node", "membrane strain_major Cell",
+                           "membrane strain_minor Cell", "membrane strain_hoop Cell", "membrane strain_axial Cell",
+                           "membrane tension_major Cell", "membrane tension_minor Cell", "membrane tension_hoop Cell",
+                           "membrane tension_axial Cell"})
+    CHECK_THAT(listed, Catch::Contains(std::string(line) + "\n"));
+
+  // Start of shear: the membrane in equilibrium between the applied pressure and the specimen, so
+  // the area-weighted contact pressure over the middle half of its height is sigma_3 (to the same
+  // 25 % as sigma3_measured: the contacts are discrete).
+  const Snapshot& s0 = rec.snapshots.front();
+  REQUIRE(s0.membrane.contact_pressure.size() == s0.membrane_position.size());
+  double lo = 1e9, hi = -1e9;
+  for (const auto& x : s0.membrane_position) lo = std::min(lo, x.z()), hi = std::max(hi, x.z());
+  std::vector<double> area(s0.membrane_position.size(), 0.0);
+  for (const auto& t : rec.membrane_triangles) {
+    const auto& x = s0.membrane_position;
+    const double a = 0.5 * (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
+    for (int k : t) area[k] += a / 3.0;
+  }
+  double force = 0.0, total = 0.0;
+  for (std::size_t k = 0; k < area.size(); ++k) {
+    const double z = s0.membrane_position[k].z();
+    if (z < lo + 0.25 * (hi - lo) || z > hi - 0.25 * (hi - lo)) continue;
+    force += s0.membrane.contact_pressure[k] * area[k];
+    total += area[k];
+  }
+  CHECK(force / total == Approx(c.test.confining_stress).epsilon(0.25));
+
+  // End: every particle has its fields; the specimen is compressed (mean stress > 0 on average).
+  const Snapshot& s1 = rec.snapshots.back();
+  const std::size_t n = s1.particle_position.size();
+  REQUIRE(s1.particles.displacement_shear.size() == n);
+  REQUIRE(s1.particles.mean_stress.size() == n);
+  double mean = 0.0;
+  for (double v : s1.particles.mean_stress) mean += v / n;
+  CHECK(mean > 0.0);
 }
 
 }  // namespace
@@ -103,6 +154,7 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   CHECK(slurp(whole / "triaxial.xdmf").find("triaxial.h5:/snapshots/0000/particles/vertex") != std::string::npos);
   CHECK(H5File::open_read((whole / "triaxial.h5").string()).shape("/snapshots/0000/particles/vertex")[0] ==
         rec.snapshots[0].particle_position.size());
+  check_fields(whole, rec, c);
 
   // Interrupted twice (in consolidation and in the release stage), then resumed to the end.
   const auto parts = fresh_dir("triaxial-ball-parts");
@@ -133,6 +185,7 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
   bool warned = false;  // 3 mm elements on 2 mm particles
   for (const auto& n : rec.notes) warned = warned || n.find("larger than the smallest particle radius") != std::string::npos;
   CHECK(warned);
+  check_fields(whole, rec, c);
 
   // Interrupted in the release stage and in shearing, resumed to the end: bitwise the same.
   const auto parts = fresh_dir("triaxial-fem-parts");

@@ -151,6 +151,16 @@ void BallMembrane::apply_pressure(std::vector<Vec3> forces) {
   for (int k = 0; k < count_; ++k) ext[first_ + k] = forces[k];
 }
 
+// Specimen-ball contacts: the ball is the second of the pair (higher index), its force the opposite of the particle's.
+std::vector<Vec3> BallMembrane::membrane_contact_forces() const {
+  std::vector<Vec3> f(count_, Vec3::Zero());
+  for (const dem::ContactView& c : ctx_.dem.contacts()) {
+    if (c.i >= ctx_.cell.specimen || c.j < first_) continue;
+    f[c.j - first_] -= c.normal_force * c.normal + c.shear_force;
+  }
+  return f;
+}
+
 double BallMembrane::outward_contact_force() const {
   const auto& x = ctx_.dem.particles().position;
   double sum = 0.0;

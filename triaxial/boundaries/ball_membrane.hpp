@@ -16,6 +16,7 @@ class BallMembrane final : public MembraneBoundary {
   void step(double dt) override { ctx_.dem.step(dt); }
   double critical_time_step() override { return ctx_.dem.critical_time_step(); }
   std::vector<Eigen::Vector3d> membrane_positions() const override;
+  std::vector<Eigen::Vector3d> membrane_contact_forces() const override;
   // The ball centres start at R; a particle between balls reaches at most one ball diameter beyond.
   double containment_radius() const override { return membrane_radius_ + 2.0 * ball_radius_; }
 

@@ -139,6 +139,10 @@ std::vector<Vec3> FemMembrane::membrane_positions() const {
   return model_ ? model_->membrane.positions() : std::vector<Vec3>{};
 }
 
+std::vector<Vec3> FemMembrane::membrane_contact_forces() const {
+  return model_ ? model_->coupled.contact_reactions() : std::vector<Vec3>{};
+}
+
 double FemMembrane::containment_radius() const {
   double widest = 0.0;
   for (const Vec3& n : model_->membrane.positions()) widest = std::max(widest, std::hypot(n.x(), n.y()));

@@ -22,6 +22,8 @@ class FemMembrane final : public MembraneBoundary {
   double critical_time_step() override;
   double kinetic_energy() const override;
   std::vector<Eigen::Vector3d> membrane_positions() const override;
+  // The sphere-triangle contact reactions of the last force evaluation.
+  std::vector<Eigen::Vector3d> membrane_contact_forces() const override;
   // A sphere inside the FEM surface has its centre within the widest node ring (the bulge).
   double containment_radius() const override;
   // Inverted elements stop the run; folded ones are noted as they double.
