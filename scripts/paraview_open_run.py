@@ -6,8 +6,8 @@
 Left: the membrane coloured by a membrane field (default: hoop strain since installation; or
 tension_hoop, contact_pressure, ...). Right: a vertical slab through the axis (|y| < one particle
 diameter) of the particles coloured by a particle field (default: displacement since the start of
-shear; or mean_stress, contact_count). Run inside the ParaView GUI's Python shell (View > Python
-Shell, then Run Script) it sets up the same views. Fields: README.md, "Fields in triaxial.xdmf".
+shear; or mean_stress, contact_count). Fields: README.md, "Fields in triaxial.xdmf".
+Headless without a display: xvfb-run -a -s "-screen 0 1600x900x24 -noreset" pvbatch ...
 """
 import argparse
 import os
@@ -18,10 +18,10 @@ from paraview.simple import (ColorBy, CreateView, ExtractBlock, GetActiveViewOrC
 
 
 TITLES = {
-    "strain_hoop": "hoop strain E_hoop\n(since installation)", "strain_axial": "axial strain E_zz", "strain_major": "major strain",
+    "strain_hoop": "hoop strain E_hoop since installation", "strain_axial": "axial strain E_zz", "strain_major": "major strain",
     "strain_minor": "minor strain", "tension_hoop": "hoop tension (N/m)", "tension_axial": "axial tension (N/m)",
     "tension_major": "major tension (N/m)", "tension_minor": "minor tension (N/m)", "contact_pressure": "contact pressure (Pa)",
-    "displacement_install": "displacement since\ninstallation (m)", "displacement_shear": "displacement since\nstart of shear (m)",
+    "displacement_install": "displacement since installation (m)", "displacement_shear": "displacement since the start of shear (m)",
     "mean_stress": "mean stress (Pa)", "contact_count": "contacts", "velocity": "speed (m/s)",
 }
 
@@ -54,11 +54,12 @@ def colour(display, view, association, field, title):
     bar.Title = title
     bar.ComponentTitle = ""
     bar.TitleColor = bar.LabelColor = [0.0, 0.0, 0.0]
-    bar.TitleFontSize, bar.LabelFontSize = 20, 16
-    bar.RangeLabelFormat = "%-#.3g"
+    bar.TitleFontSize, bar.LabelFontSize = 16, 14
+    bar.RangeLabelFormat = "%.3g"
+    bar.Orientation = "Horizontal"
     bar.WindowLocation = "Any Location"
-    bar.Position = [0.82, 0.1]
-    bar.ScalarBarLength = 0.8
+    bar.Position = [0.15, 0.03]
+    bar.ScalarBarLength = 0.7
 
 
 def main():
@@ -133,6 +134,7 @@ def main():
         v.CameraFocalPoint = [0.0, 0.0, 0.0]
         v.CameraViewUp = [0.0, 0.0, 1.0]
         v.ResetCamera()
+        v.GetActiveCamera().Dolly(0.8)  # room for the title and the colour bar
         Render(v)
     SaveScreenshot(png, layout, ImageResolution=[width, height])
     print(f"wrote {png} (snapshot {args.snapshot} of {len(times)}, axial strain {time:g})")

@@ -1,12 +1,14 @@
 // Snapshot fields against hand-derived values: membrane strains and tension on a uniformly
 // expanded cylinder mesh (the ball and the FEM membrane's installed radii), and the Love-Weber
-// mean stress of two spheres pressed together.
+// mean stress of two spheres pressed together; the fields' round trip through triaxial.h5.
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "dem/system.hpp"
+#include "io/hdf5_file.hpp"
 #include "meshes/hex_cylinder.hpp"
 #include "triaxial/membrane_fields.hpp"
+#include "triaxial/output.hpp"
 #include "triaxial/particle_fields.hpp"
 
 using namespace flexmem;
@@ -122,4 +124,56 @@ TEST_CASE("particle fields: Love-Weber mean stress and contact count of two pres
   const triaxial::ParticleFields first = triaxial::particle_fields(sys.contacts(), P.position, P.radius, 1, {});
   CHECK(first.contact_count == std::vector<std::int64_t>{0});
   CHECK(first.displacement_shear.empty());
+}
+
+TEST_CASE("snapshot fields: written to and read back from triaxial.h5; files without them still read", "[fields]") {
+  triaxial::TriaxialRecord rec;
+  rec.name = "fields";
+  rec.membrane_triangles = {{0, 1, 2}};
+  rec.membrane_reference = {Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0.01, 0, 0.01)};
+  rec.shear_start_particles = {Vec3(0, 0, 0), Vec3(0, 0, 0.002)};
+  rec.shear_start_membrane = rec.membrane_reference;
+  triaxial::Snapshot s;
+  s.particle_position = {Vec3(0, 0, 1e-4), Vec3(0, 0, 0.002)};
+  s.particle_velocity = {Vec3::Zero(), Vec3::Zero()};
+  s.particle_radius = {1e-3, 1e-3};
+  s.membrane_position = {Vec3(0.0102, 0, 0), Vec3(0, 0.0102, 0), Vec3(0.0102, 0, 0.01)};
+  s.particles = triaxial::particle_fields({}, s.particle_position, s.particle_radius, 2, rec.shear_start_particles);
+  s.membrane = triaxial::membrane_fields(rec.membrane_triangles, rec.membrane_reference, rec.shear_start_membrane,
+                                         s.membrane_position, std::vector<Vec3>(3, Vec3(1, 0, 0)), {1e6, 0.3, 3e-4});
+  rec.snapshots = {s};
+
+  auto round_trip = [](const triaxial::TriaxialRecord& r) {
+    io::H5File f = io::H5File::create_in_memory("fields.h5");
+    triaxial::write_record(f, "", r);
+    return triaxial::read_record(f, "");
+  };
+  const triaxial::TriaxialRecord back = round_trip(rec);
+  CHECK(back.membrane_reference == rec.membrane_reference);
+  CHECK(back.shear_start_particles == rec.shear_start_particles);
+  const triaxial::Snapshot& b = back.snapshots.at(0);
+  CHECK(b.particles.displacement_shear == s.particles.displacement_shear);
+  CHECK(b.particles.contact_count == s.particles.contact_count);
+  CHECK(b.membrane.contact_pressure == s.membrane.contact_pressure);
+  CHECK(b.membrane.strain_hoop == s.membrane.strain_hoop);
+  CHECK(b.membrane.tension_minor == s.membrane.tension_minor);
+  const std::string xdmf = triaxial::triaxial_xdmf(back, "triaxial.h5");
+  CHECK_THAT(xdmf, Catch::Contains("<Attribute Name=\"mean_stress\" AttributeType=\"Scalar\" Center=\"Node\">"));
+  CHECK_THAT(xdmf, Catch::Contains("<Attribute Name=\"strain_hoop\" AttributeType=\"Scalar\" Center=\"Cell\">"));
+  CHECK_THAT(xdmf, Catch::Contains("<Attribute Name=\"displacement_shear\" AttributeType=\"Vector\" Center=\"Node\">"));
+
+  // A file of the layout before the fields: everything else reads, the XDMF names no field.
+  triaxial::TriaxialRecord older = rec;
+  older.membrane_reference.clear();
+  older.shear_start_particles.clear();
+  older.shear_start_membrane.clear();
+  older.snapshots[0].particles = {};
+  older.snapshots[0].membrane = {};
+  const triaxial::TriaxialRecord old_back = round_trip(older);
+  CHECK(old_back.snapshots.at(0).particle_position == s.particle_position);
+  CHECK(old_back.snapshots.at(0).membrane.strain_hoop.empty());
+  CHECK(old_back.membrane_reference.empty());
+  const std::string old_xdmf = triaxial::triaxial_xdmf(old_back, "triaxial.h5");
+  CHECK_THAT(old_xdmf, Catch::Contains("Name=\"radius\""));
+  CHECK_THAT(old_xdmf, !Catch::Contains("mean_stress") && !Catch::Contains("strain_hoop"));
 }

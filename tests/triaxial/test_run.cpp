@@ -44,6 +44,11 @@ void check_resumed_run(const std::filesystem::path& parts, const std::filesystem
   REQUIRE(rb.snapshots.size() == ra.snapshots.size());
   CHECK(rb.snapshots.back().particle_position == ra.snapshots.back().particle_position);
   CHECK(rb.snapshots.back().membrane_position == ra.snapshots.back().membrane_position);
+  // The fields' references (installed membrane, start of shear) come back with the checkpoint.
+  CHECK(rb.snapshots.back().particles.displacement_shear == ra.snapshots.back().particles.displacement_shear);
+  CHECK(rb.snapshots.back().particles.mean_stress == ra.snapshots.back().particles.mean_stress);
+  CHECK(rb.snapshots.back().membrane.strain_hoop == ra.snapshots.back().membrane.strain_hoop);
+  CHECK(rb.snapshots.back().membrane.contact_pressure == ra.snapshots.back().membrane.contact_pressure);
 }
 
 // Every field of the snapshots is named in triaxial.xdmf, which parses and matches the HDF5 shapes
