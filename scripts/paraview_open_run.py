@@ -12,6 +12,7 @@ Headless without a display: xvfb-run -a -s "-screen 0 1600x900x24 -noreset" pvba
 import argparse
 import os
 import sys
+import xml.etree.ElementTree as ET
 
 from paraview.simple import (ColorBy, CreateView, ExtractBlock, GetActiveViewOrCreate, GetColorTransferFunction,
                              GetLayout, Render, SaveScreenshot, Show, Text, Threshold, Calculator, XDMFReader)
@@ -56,10 +57,26 @@ def colour(display, view, association, field, title):
     bar.TitleColor = bar.LabelColor = [0.0, 0.0, 0.0]
     bar.TitleFontSize, bar.LabelFontSize = 16, 14
     bar.RangeLabelFormat = "%.3g"
+    lo, hi = lut.RGBPoints[0], lut.RGBPoints[-4]  # three labels inside the range: the automatic ones crowd
+    bar.AutomaticLabelFormat, bar.LabelFormat = 0, "%.3g"
+    bar.UseCustomLabels, bar.CustomLabels = 1, [lo + (hi - lo) * k / 4.0 for k in (1, 2, 3)]
     bar.Orientation = "Horizontal"
     bar.WindowLocation = "Any Location"
     bar.Position = [0.15, 0.03]
     bar.ScalarBarLength = 0.7
+
+
+def spheres(source, view):
+    """Particles drawn as spheres of their radius (Point Gaussian scaled 1:1 by the radius array)."""
+    p = Show(source, view)
+    p.SetRepresentationType("Point Gaussian")
+    p.ScaleByArray = 1
+    p.SetScaleArray = ["POINTS", "radius"]
+    p.ScaleTransferFunction.RescaleTransferFunction(0.0, 1.0)
+    p.ScaleTransferFunction.Points = [0.0, 0.0, 0.5, 0.0, 1.0, 1.0, 0.5, 0.0]
+    p.GaussianRadius = 1.0
+    p.ShaderPreset = "Sphere"
+    return p
 
 
 def main():
@@ -73,10 +90,14 @@ def main():
     times = list(reader.TimestepValues) if reader.TimestepValues else [0.0]
     time = times[args.snapshot]
 
-    membrane = block(reader, "membrane")
-    particles = block(reader, "particles")
-    membrane.UpdatePipeline(time)
+    # With one grid (the rigid wall: no membrane) the reader gives that grid itself, and ExtractBlock on it
+    # crashes ParaView 5.11.
+    grids = [g.get("Name") for g in ET.parse(xdmf).getroot().find("Domain").findall("Grid")]
+    particles = block(reader, "particles") if len(grids) > 1 else reader
     particles.UpdatePipeline(time)
+    membrane = block(reader, "membrane") if "membrane" in grids else None
+    if membrane:
+        membrane.UpdatePipeline(time)
 
     left = GetActiveViewOrCreate("RenderView")
     layout = GetLayout(left)
@@ -91,17 +112,16 @@ def main():
         if hasattr(v, "UseColorPaletteForBackground"):
             v.UseColorPaletteForBackground = 0
 
-    has_membrane = membrane.GetDataInformation().GetNumberOfPoints() > 0
+    has_membrane = membrane is not None and membrane.GetDataInformation().GetNumberOfPoints() > 0
     print(f"particles: {particles.GetDataInformation().GetNumberOfPoints()} points, "
-          f"membrane: {membrane.GetDataInformation().GetNumberOfPoints()} nodes")
+          f"membrane: {membrane.GetDataInformation().GetNumberOfPoints() if has_membrane else 0} nodes")
     if has_membrane:
         m = Show(membrane, left)
         m.SetRepresentationType("Surface")
         centre = "CELLS" if args.membrane_field.startswith(("strain", "tension")) else "POINTS"
         colour(m, left, centre, args.membrane_field, TITLES.get(args.membrane_field, args.membrane_field))
     else:  # rigid boundary: no membrane, the particles on the left too
-        p = Show(particles, left)
-        p.SetRepresentationType("Point Gaussian")
+        p = spheres(particles, left)
         colour(p, left, "POINTS", args.particle_field, TITLES.get(args.particle_field, args.particle_field))
 
     # The slab through the axis: particles with |y| below one mean diameter.
@@ -112,14 +132,7 @@ def main():
         slab.LowerThreshold, slab.UpperThreshold = 0.0, 2.0 * radius
     else:
         slab.ThresholdRange = [0.0, 2.0 * radius]
-    p = Show(slab, right)
-    p.SetRepresentationType("Point Gaussian")
-    p.ScaleByArray = 1
-    p.SetScaleArray = ["POINTS", "radius"]
-    p.ScaleTransferFunction.RescaleTransferFunction(0.0, 1.0)
-    p.ScaleTransferFunction.Points = [0.0, 0.0, 0.5, 0.0, 1.0, 1.0, 0.5, 0.0]
-    p.GaussianRadius = 1.0
-    p.ShaderPreset = "Sphere"
+    p = spheres(slab, right)
     colour(p, right, "POINTS", args.particle_field, TITLES.get(args.particle_field, args.particle_field))
     for view, text in ((left, "membrane" if has_membrane else "particles"), (right, "particles in the slab abs(y) < 2 r_max")):
         label = Text(Text=f"{text}, axial strain {time:.3g}")
@@ -129,7 +142,7 @@ def main():
         shown.WindowLocation = "Upper Left Corner"
 
     for v in (left, right):
-        v.ResetCamera()
+        Render(v)  # the first render resets the camera: place it after that one
         v.CameraPosition = [0.0, -1.0, 0.0]
         v.CameraFocalPoint = [0.0, 0.0, 0.0]
         v.CameraViewUp = [0.0, 0.0, 1.0]
