@@ -28,7 +28,7 @@ if(FLEXMEM_SANITIZE)
 endif()
 
 # One library per folder; dependencies point one way (docs/architecture.md):
-#   apps -> {triaxial, verification, bench} -> {coupling, io} -> {dem, fem} -> {meshes, linalg} -> core
+#   apps -> {report, bench}; report -> {triaxial, verification} -> {coupling, io} -> {dem, fem} -> {meshes, linalg} -> core
 add_subdirectory(core)
 add_subdirectory(meshes)
 add_subdirectory(linalg)
@@ -38,6 +38,7 @@ add_subdirectory(coupling)
 add_subdirectory(io)
 add_subdirectory(triaxial)
 add_subdirectory(verification)
+add_subdirectory(report)
 add_subdirectory(bench)
 add_subdirectory(apps)
 if(FLEXMEM_TESTS)

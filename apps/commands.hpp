@@ -13,5 +13,6 @@ void add_verify_command(CLI::App& app);
 void add_convergence_command(CLI::App& app);
 void add_triaxial_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 
 }  // namespace flexmem::apps

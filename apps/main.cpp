@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   flexmem::apps::add_convergence_command(app);
   flexmem::apps::add_triaxial_command(app);
   flexmem::apps::add_compare_command(app);
+  flexmem::apps::add_report_command(app);
 
   try {
     app.parse(argc, argv);

@@ -14,20 +14,27 @@ std::string quoted(const std::string& s) {
 }
 }  // namespace
 
-std::filesystem::path find_plot_script(const std::string& name) {
-  std::vector<std::filesystem::path> places;
-  if (const char* env = std::getenv("FLEXMEM_SCRIPTS_DIR")) places.emplace_back(env);
+std::filesystem::path find_project_file(const std::filesystem::path& relative) {
+  std::vector<std::filesystem::path> roots;
   std::error_code ec;
   for (auto dir = std::filesystem::current_path(ec); !ec && !dir.empty(); dir = dir.parent_path()) {
-    places.push_back(dir / "scripts");
+    roots.push_back(dir);
     if (dir == dir.parent_path()) break;
   }
   auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  for (int up = 0; !ec && up < 4 && exe.has_parent_path(); ++up) places.push_back((exe = exe.parent_path()) / "scripts");
-  places.push_back(std::filesystem::path(__FILE__).parent_path().parent_path() / "scripts");  // the source tree
-  for (const auto& p : places)
-    if (std::filesystem::exists(p / name, ec)) return p / name;
+  for (int up = 0; !ec && up < 4 && exe.has_parent_path(); ++up) roots.push_back(exe = exe.parent_path());
+  roots.push_back(std::filesystem::path(__FILE__).parent_path().parent_path());  // the source tree
+  for (const auto& root : roots)
+    if (std::filesystem::exists(root / relative, ec)) return root / relative;
   return {};
+}
+
+std::filesystem::path find_plot_script(const std::string& name) {
+  if (const char* env = std::getenv("FLEXMEM_SCRIPTS_DIR")) {
+    std::error_code ec;
+    if (std::filesystem::exists(std::filesystem::path(env) / name, ec)) return std::filesystem::path(env) / name;
+  }
+  return find_project_file(std::filesystem::path("scripts") / name);
 }
 
 void run_plot_script(const std::string& name, const std::vector<std::string>& args) {

@@ -7,6 +7,11 @@
 
 namespace flexmem::io {
 
+// `relative` (e.g. "cases/T1-ball.toml") under the working directory or
+// above it, the folders above the executable (build trees), or the source tree this was built
+// from; empty if none.
+std::filesystem::path find_project_file(const std::filesystem::path& relative);
+
 // scripts/<name> from $FLEXMEM_SCRIPTS_DIR, the working directory or above it, the folders
 // above the executable (build trees), or the source tree this was built from; empty if none.
 std::filesystem::path find_plot_script(const std::string& name);
