@@ -77,9 +77,8 @@ std::string claims_section(const SectionContext& c) {
     if (vb.n >= 2 && !std::isnan(vb.standard_error) && !std::isnan(vr.standard_error)) {
       const double ratio = vb.mean / vr.mean;
       const double ratio_error = std::abs(ratio) * std::hypot(vb.standard_error / vb.mean, vr.standard_error / vr.mean);
-      v7 = (vr.mean > 0 && std::abs(ratio - 2.0) < 0.5 + 2 * ratio_error) ? holds
-           : (std::abs(ratio - 2.0) - 2 * ratio_error > 0.5)               ? fails
-                                                                           : open;
+      const double off = std::abs(ratio - 2.0);  // the claim: 1.5 <= ratio <= 2.5
+      v7 = off + 2 * ratio_error < 0.5 ? holds : off - 2 * ratio_error > 0.5 ? fails : open;
     }
     claims.push_back({"Fig. 7 (" + s.name + ")", "Volumetric strain under the flexible membrane is about twice the rigid wall's (1.5-2.5x, contractive)",
                       "final eps_v ball " + pm(vb, 100, "%.3f") + " %, rigid " + pm(vr, 100, "%.3f") + " %", v7});
