@@ -16,11 +16,14 @@ namespace {
 
 std::string embedded_payload(const std::string& bytes) {
   const auto dir = flexmem::testing::fresh_dir("report-figure");
+  std::filesystem::create_directories(dir);
   const auto png = dir / "x.png";
   std::ofstream(png, std::ios::binary) << bytes;
   const std::string html = html::figure(png, "caption");
   const std::string tag = "base64,";
-  const auto start = html.find(tag) + tag.size();
+  const auto at = html.find(tag);
+  REQUIRE(at != std::string::npos);
+  const auto start = at + tag.size();
   return html.substr(start, html.find('"', start) - start);
 }
 
