@@ -10,9 +10,9 @@ namespace {
 
 struct ConvergenceOptions {
   verification::ConvergenceStudy study;
-  std::vector<double> ratios;
+  std::vector<double> ratios, poissons;
   std::vector<std::string> models = {"ball", "fem"}, loads = {"tension"};
-  std::string bond_length = "lattice", end_bonds = "full", restraint = "auto";
+  std::string bond_length = "lattice", end_bonds = "full", restraint = "auto", area_term = "auto";
   bool quick = false, no_plot = false;
   std::string out;
 };
@@ -30,15 +30,19 @@ void run(ConvergenceOptions o) {
   o.study.base.bond_length = verification::parse_bond_length(o.bond_length);
   o.study.base.end_bond_factor = o.end_bonds == "full" ? 1.0 : 0.5;
   o.study.base.restraint = verification::parse_restraint(o.restraint);
+  o.study.base.area_term = dem::parse_area_term_mode(o.area_term, "area-term");
+  o.study.poissons = o.poissons;
   o.study.plot = !o.no_plot;
-  std::printf("%8s %9s %8s %6s %-17s %13s %11s %11s %8s\n", "ratio", "actual", "nodes", "model", "load", "numeric",
-              "rel_error", "rel_nominal", "seconds");
+  std::printf("%7s %8s %9s %8s %6s %4s %-17s %13s %11s %11s %11s %8s\n", "poisson", "ratio", "actual", "nodes", "model",
+              "area", "load", "numeric", "rel_error", "rel_nominal", "rel_lateral", "seconds");
   double total = 0.0;
   verification::run_convergence_study(o.study, o.out, [&total](const verification::ConvergenceRow& r) {
     total += r.result.seconds;
-    std::printf("%8.4g %9.5g %8d %6s %-17s %13.6e %+11.3e %+11.3e %8.3f\n", r.ratio, r.result.actual_ratio,
-                r.result.nodes, verification::to_string(r.model).c_str(), verification::to_string(r.load).c_str(),
-                r.result.numeric, r.result.rel_error, r.result.rel_error_nominal, r.result.seconds);
+    std::printf("%7.4g %8.4g %9.5g %8d %6s %4s %-17s %13.6e %+11.3e %+11.3e %+11.3e %8.3f\n", r.poisson, r.ratio,
+                r.result.actual_ratio, r.result.nodes, verification::to_string(r.model).c_str(),
+                r.result.area_term ? "on" : "off", verification::to_string(r.load).c_str(), r.result.numeric,
+                r.result.rel_error, r.result.rel_error_nominal, verification::lateral_rel_error(r.result),
+                r.result.seconds);
     std::fflush(stdout);
   });
   std::printf("total %.2f s; wrote %s/convergence.csv%s\n", total, o.out.c_str(), o.no_plot ? "" : " and convergence.png");
@@ -63,7 +67,8 @@ void add_convergence_command(CLI::App& app) {
   cmd->add_option("--radius", o->study.base.cylinder.radius, "cylinder radius R [m]")->capture_default_str();
   cmd->add_option("--height", o->study.base.cylinder.height, "cylinder height H [m]")->capture_default_str();
   cmd->add_option("--youngs", o->study.base.youngs, "Young's modulus E [Pa]")->capture_default_str();
-  cmd->add_option("--poisson", o->study.base.poisson, "Poisson ratio")->capture_default_str();
+  cmd->add_option("--poisson", o->poissons, "comma-separated Poisson ratios, each a full study (default 0.2)")
+      ->delimiter(',');
   cmd->add_option("--thickness", o->study.base.thickness, "membrane thickness t [m]")->capture_default_str();
   cmd->add_option("--force", o->study.base.force, "axial force F [N]")->capture_default_str();
   cmd->add_option("--pressure", o->study.base.pressure, "internal pressure p [Pa]")->capture_default_str();
@@ -71,6 +76,9 @@ void add_convergence_command(CLI::App& app) {
       ->check(CLI::IsMember({"lattice", "nominal"}))
       ->capture_default_str();
   cmd->add_option("--end-bonds", o->end_bonds, "half | full")->check(CLI::IsMember({"half", "full"}))->capture_default_str();
+  cmd->add_option("--area-term", o->area_term, "ball model: auto (on for nu > 1/3 or a non-hex lattice) | on | off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--restraint", o->restraint, "auto | symmetry | minimal")
       ->check(CLI::IsMember({"auto", "symmetry", "minimal"}))
       ->capture_default_str();

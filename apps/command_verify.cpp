@@ -13,7 +13,8 @@ namespace {
 
 struct VerifyOptions {
   verification::VerificationCase c;
-  std::string load = "tension", model = "ball", bond_length = "lattice", end_bonds = "full", restraint = "auto";
+  std::string load = "tension", model = "ball", bond_length = "lattice", end_bonds = "full", restraint = "auto",
+              area_term = "auto";
   std::string out;
 };
 
@@ -23,6 +24,7 @@ void run(VerifyOptions o) {
   o.c.bond_length = verification::parse_bond_length(o.bond_length);
   o.c.end_bond_factor = o.end_bonds == "full" ? 1.0 : 0.5;
   o.c.restraint = verification::parse_restraint(o.restraint);
+  o.c.area_term = dem::parse_area_term_mode(o.area_term, "area-term");
   verification::validate(o.c);
   io::ensure_writable_directory(o.out);  // fail before the solve, not after
   const verification::VerificationResult r = verification::run_verification(o.c);
@@ -54,7 +56,7 @@ void add_verify_command(CLI::App& app) {
   cmd->add_option("--radius", o->c.cylinder.radius, "cylinder radius R [m]")->capture_default_str();
   cmd->add_option("--height", o->c.cylinder.height, "cylinder height H [m]")->capture_default_str();
   cmd->add_option("--youngs", o->c.youngs, "Young's modulus E [Pa]")->capture_default_str();
-  cmd->add_option("--poisson", o->c.poisson, "Poisson ratio (ball: <= 1/3, fem/shell: <= 0.5)")->capture_default_str();
+  cmd->add_option("--poisson", o->c.poisson, "Poisson ratio (ball: < 0.5 with the area term, <= 1/3 without; fem/shell: <= 0.5)")->capture_default_str();
   cmd->add_option("--thickness", o->c.thickness, "membrane thickness t [m]")->capture_default_str();
   cmd->add_option("--force", o->c.force, "axial force F for tension [N]")->capture_default_str();
   cmd->add_option("--pressure", o->c.pressure, "internal pressure p [Pa]")->capture_default_str();
@@ -64,6 +66,9 @@ void add_verify_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--end-bonds", o->end_bonds, "ball end-ring bonds: full (every edge the same bond) | half")
       ->check(CLI::IsMember({"half", "full"}))
+      ->capture_default_str();
+  cmd->add_option("--area-term", o->area_term, "ball model: auto (on for nu > 1/3 or a non-hex mesh) | on | off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   cmd->add_option("--restraint", o->restraint, "zero-energy-mode restraints: auto | symmetry | minimal")
       ->check(CLI::IsMember({"auto", "symmetry", "minimal"}))

@@ -98,4 +98,27 @@ double bond_network_energy(const meshes::SurfaceMesh& mesh, const BondNetworkPar
   return energy;
 }
 
+Eigen::SparseMatrix<double> area_term_network_stiffness(const meshes::SurfaceMesh& mesh,
+                                                        const std::vector<AreaTerm>& terms,
+                                                        const std::vector<Eigen::Matrix3d>& frames) {
+  if (frames.size() != mesh.nodes.size()) {
+    std::ostringstream msg;
+    msg << "area-term network: " << frames.size() << " node frames for " << mesh.nodes.size() << " nodes";
+    throw Error(msg.str());
+  }
+  linalg::BlockSparseBuilder K(meshes::node_adjacency(mesh), ball_dofs_per_node);
+  for (const AreaTerm& term : terms) {
+    const TriangleStiffness k = area_term_triangle_stiffness(term, mesh.nodes);
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) {
+        Eigen::Matrix<double, 6, 6> block = Eigen::Matrix<double, 6, 6>::Zero();
+        block.topLeftCorner<3, 3>() =
+            frames[term.nodes[a]].transpose() * k.block<3, 3>(3 * a, 3 * b) * frames[term.nodes[b]];
+        K.add(term.nodes[a], term.nodes[b], block);
+      }
+    }
+  }
+  return K.build();
+}
+
 }  // namespace flexmem::dem

@@ -24,6 +24,7 @@
 #include <Eigen/SparseCore>
 #include <vector>
 
+#include "dem/area_term.hpp"
 #include "meshes/surface_mesh.hpp"
 
 namespace flexmem::dem {
@@ -44,5 +45,13 @@ Eigen::SparseMatrix<double> bond_network_stiffness(const meshes::SurfaceMesh& me
 // from the bond kinematics above (an independent check of the assembled matrix).
 double bond_network_energy(const meshes::SurfaceMesh& mesh, const BondNetworkParameters& p,
                            const std::vector<Eigen::Vector3d>& u, const std::vector<Eigen::Vector3d>& w);
+
+// The membrane with the area term (dem/area_term.hpp): every triangle's pair-spring share,
+// coupling and area term, same dofs as above; the rotations carry nothing (no shear springs),
+// so their rows are zero and the caller eliminates them. Throws flexmem::Error for a frame
+// count mismatch.
+Eigen::SparseMatrix<double> area_term_network_stiffness(const meshes::SurfaceMesh& mesh,
+                                                        const std::vector<AreaTerm>& terms,
+                                                        const std::vector<Eigen::Matrix3d>& frames);
 
 }  // namespace flexmem::dem

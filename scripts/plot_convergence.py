@@ -39,11 +39,13 @@ def main(argv):
     for path in csvs:
         tag = os.path.basename(os.path.dirname(os.path.abspath(path))) if len(csvs) > 1 else ""
         rows = read(path)
-        keys = sorted({(r["model"], r["load"]) for r in rows})
-        for model, load in keys:
-            sel = sorted((r for r in rows if r["model"] == model and r["load"] == load), key=lambda r: float(r["ratio"]))
+        keys = sorted({(r["model"], r["load"], r.get("poisson", "")) for r in rows})
+        several = len({k[2] for k in keys}) > 1
+        for model, load, nu in keys:
+            sel = sorted((r for r in rows if r["model"] == model and r["load"] == load and r.get("poisson", "") == nu),
+                         key=lambda r: float(r["ratio"]))
             x = [float(r["ratio"]) for r in sel]
-            name = f"{model} {load}" + (f" [{tag}]" if tag else "")
+            name = f"{model} {load}" + (f" nu={float(nu):.3g}" if several else "") + (f" [{tag}]" if tag else "")
             line, = ax.plot(x, [100 * abs(float(r["rel_error"])) for r in sel], "o-", ms=4,
                             label=f"{name}, actual dims")
             ax.plot(x, [100 * abs(float(r["rel_error_nominal"])) for r in sel], "s--", ms=3, color=line.get_color(),

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "dem/area_term.hpp"
 #include "dem/membrane_stiffness.hpp"
 #include "triaxial/lateral_boundary.hpp"
 #include "core/error.hpp"
@@ -116,8 +117,10 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.consolidation.growth_steps; });
   // [membrane]
   add("membrane.young_modulus", "Pa", open_closed(0, 1e12), "E of the latex membrane (§6.1)", [](TriaxialCase& c) { return &c.membrane.young_modulus; });
-  add("membrane.poisson", "-", open_closed(-1, 0.5), "nu of the membrane; the ball lattice needs nu <= 1/3 (Eq. 25, Ks < 0 above), the FEM membrane takes up to 0.5",
+  add("membrane.poisson", "-", open_closed(-1, 0.5), "nu of the membrane; the ball membrane takes nu < 0.5 with its area term (nu <= 1/3 without: Eq. 25, Ks < 0 above), the FEM membrane up to 0.5",
       [](TriaxialCase& c) { return &c.membrane.poisson; });
+  add("membrane.area_term", "", {}, "ball membrane: per-triangle area term (docs/area_term.md), auto = on for nu > 1/3 (the hex lattice is regular); the FEM membrane takes auto or off",
+      [](TriaxialCase& c) { return &c.membrane.area_term; }, {"auto", "on", "off"});
   add("membrane.thickness", "m", open_closed(0, 0.1), "membrane thickness t (§6.1, Table 3)", [](TriaxialCase& c) { return &c.membrane.thickness; });
   add("membrane.ratio", "-", closed(2, 1000), "R / r of the membrane balls (§4.6: >= 35 for < 5 % error), used when ball_radius = 0; the FEM membrane uses the same mesh (node spacing 2r)",
       [](TriaxialCase& c) { return &c.membrane.ratio; });
@@ -295,6 +298,11 @@ double membrane_ball_radius(const TriaxialCase& c) {
   return 0.5 * c.specimen.diameter / (c.membrane.ratio - c.membrane.gap);
 }
 
+bool uses_area_term(const TriaxialCase& c) {
+  const dem::AreaTermMode mode = dem::parse_area_term_mode(c.membrane.area_term, "membrane.area_term");
+  return dem::resolve_area_term(mode, c.membrane.poisson, true, "membrane.area_term");
+}
+
 double membrane_radius(const TriaxialCase& c) {
   return 0.5 * c.specimen.diameter + c.membrane.gap * membrane_ball_radius(c);
 }
@@ -342,9 +350,19 @@ void validate(const TriaxialCase& c) {
                                            number(porosity) + " in the " + number(s.diameter) + " m x " + number(s.height) +
                                            " m cylinder; spheres cannot be generated below 0.3");
   }
+  if (c.test.boundary != "ball" && c.membrane.area_term == "on") {
+    fail(c, "membrane.area_term", "membrane.area_term = \"on\" with test.boundary = \"" + c.test.boundary +
+                                      "\": only the ball membrane takes an area term; use \"auto\" or \"off\"");
+  }
   if (c.test.boundary == "ball") {
+    bool area_term = false;
     try {
-      dem::validate_ball_membrane(c.membrane.young_modulus, c.membrane.poisson, c.membrane.thickness);
+      area_term = uses_area_term(c);
+    } catch (const Error& e) {
+      fail(c, "membrane.area_term", e.what());
+    }
+    try {
+      dem::validate_ball_membrane(c.membrane.young_modulus, c.membrane.poisson, c.membrane.thickness, area_term);
     } catch (const Error& e) {
       fail(c, "membrane.poisson", std::string(e.what()) + " (membrane.poisson, membrane.young_modulus, membrane.thickness)");
     }

@@ -82,6 +82,7 @@ struct MembraneParameters {
   double contact_friction = 0.0;          // - (Table 2, membrane)
   double contact_damping_ratio = 0.5;     // -
   std::int64_t pressure_interval = 10;    // steps between Eq. 27 updates (follower load)
+  std::string area_term = "auto";         // auto | on | off (ball membrane, dem/area_term.hpp)
 };
 
 struct SettleParameters {
@@ -161,6 +162,9 @@ std::int64_t resolved_particle_count(const SpecimenParameters& s);
 double generation_porosity(const SpecimenParameters& s);   // with the resolved count
 double membrane_ball_radius(const TriaxialCase& c);       // m, requested r (mesh rounding aside)
 double membrane_radius(const TriaxialCase& c);            // m, R = R_wall + gap r
+// Whether the ball membrane gets the area term (membrane.area_term resolved for its regular hex
+// lattice); throws flexmem::Error for "off" with nu > 1/3 or a value other than auto/on/off.
+bool uses_area_term(const TriaxialCase& c);
 
 // "file:line: " for a key read from a file, "" otherwise (for messages).
 std::string where(const TriaxialCase& c, const std::string& key);

@@ -23,13 +23,17 @@ int add_membrane_material(dem::DemSystem& d, const TriaxialCase& c, const Triaxi
   d.set_contact(id, cell.mat_specimen,
                 triaxial_detail::linear_law(mp.contact_normal_stiffness, mp.contact_shear_stiffness, mp.contact_friction,
                                             mp.contact_damping_ratio));
-  if (mp.poisson <= 1.0 / 3.0) {
+  if (mp.poisson > 1.0 / 3.0 && mp.poisson < 0.5) {
+    dem::LinearContactParams self;  // as soft as the area-term model's bonds (docs/area_term.md)
+    self.normal_stiffness = dem::area_model_normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    d.set_contact(id, id, self);
+  } else if (mp.poisson <= 1.0 / 3.0) {
     dem::LinearContactParams self;  // non-bonded membrane balls (wrinkles): as soft as the bonds
     self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
     self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
     d.set_contact(id, id, self);
   } else {
-    d.set_no_contact(id, id);  // no ball lattice above 1/3 (Eq. 25): never used
+    d.set_no_contact(id, id);  // nu = 0.5: no ball membrane (never used)
   }
   d.set_no_contact(id, cell.mat_platen);  // §5.1: membrane-platen contacts off
   d.set_no_contact(id, cell.mat_cylinder);

@@ -105,10 +105,26 @@ std::string to_string(Restraint r) {
   return r == Restraint::automatic ? "auto" : r == Restraint::symmetry ? "symmetry" : "minimal";
 }
 
+bool uses_area_term(const VerificationCase& c) {
+  if (c.model != MembraneModel::ball) {
+    if (c.area_term == dem::AreaTermMode::on)
+      throw Error("area-term = on with model " + to_string(c.model) + ": only the ball model takes an area term (the " +
+                  to_string(c.model) + " model's triangles are plane-stress elements already); use auto or off");
+    return false;
+  }
+  const bool regular = c.mesh_file.empty() && c.bond_length == BondLength::lattice;
+  return dem::resolve_area_term(c.area_term, c.poisson, regular, "area-term");
+}
+
 void validate(const VerificationCase& c) {
   if (c.model == MembraneModel::ball) {
-    dem::validate_ball_membrane(c.youngs, c.poisson, c.thickness);
+    const bool area = uses_area_term(c);
+    dem::validate_ball_membrane(c.youngs, c.poisson, c.thickness, area);
+    if (area && c.end_bond_factor != 1.0)
+      throw Error("end-bonds half with the area term: its bonds already take each triangle's share (a boundary bond "
+                  "has one triangle); use --end-bonds full or --area-term off");
   } else {
+    uses_area_term(c);
     fem::validate(fem::MembraneMaterial{c.youngs, c.poisson, c.thickness});
   }
   auto positive = [](const char* name, double v, const char* unit) {
@@ -155,7 +171,13 @@ VerificationResult run_verification(const VerificationCase& c) {
   linalg::SparseMatrix K;
   int b = 0;
   bool rotations_free = false;
-  if (c.model == MembraneModel::ball) {
+  res.area_term = uses_area_term(c);
+  if (c.model == MembraneModel::ball && res.area_term) {
+    const auto terms = dem::make_area_terms(mesh.triangles, mesh.nodes, c.youngs, c.poisson, c.thickness);
+    K = dem::area_term_network_stiffness(mesh, terms, frames);
+    b = dem::ball_dofs_per_node;
+    rotations_free = false;  // no shear springs: the rotations carry no energy
+  } else if (c.model == MembraneModel::ball) {
     dem::BondNetworkParameters p;
     p.normal_stiffness = dem::normal_stiffness(c.youngs, c.poisson, c.thickness);
     p.shear_stiffness = dem::shear_stiffness(c.youngs, c.poisson, c.thickness);
@@ -350,6 +372,7 @@ VerificationResult run_verification(const VerificationCase& c) {
   }
   res.rel_error = relative(res.numeric, res.analytic);
   res.rel_error_nominal = relative(res.numeric, res.analytic_nominal);
+  res.extras.push_back({"area_term", res.area_term ? 1.0 : 0.0});
   res.extras.push_back({"symmetry_restraint_reaction", res.symmetry_reaction});
   res.extras.push_back({"solver_residual", res.residual});
   res.extras.push_back({"solve_seconds", res.solve_seconds});

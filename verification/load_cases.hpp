@@ -35,6 +35,7 @@
 #include <utility>
 #include <vector>
 
+#include "dem/area_term.hpp"
 #include "meshes/cylinder_geometry.hpp"
 #include "meshes/cylinder_spec.hpp"
 #include "meshes/surface_mesh.hpp"
@@ -72,7 +73,14 @@ struct VerificationCase {
   BondLength bond_length = BondLength::lattice;
   double end_bond_factor = 1.0;   // ball model: stiffness factor of the end-ring bonds (1 = every edge alike)
   Restraint restraint = Restraint::automatic;
+  // ball model: pair bonds + area term per triangle (dem/area_term.hpp); auto = on for nu > 1/3,
+  // a mesh file or the nominal bond length. fem and shell take only auto or off.
+  dem::AreaTermMode area_term = dem::AreaTermMode::automatic;
 };
+
+// Whether the ball model of `c` gets the area term (false for fem and shell); throws
+// flexmem::Error for an area term the model cannot take.
+bool uses_area_term(const VerificationCase& c);
 
 // Throws flexmem::Error naming the parameter for invalid input (before any work is done).
 void validate(const VerificationCase& c);
@@ -92,6 +100,7 @@ struct VerificationResult {
   double symmetry_reaction = 0.0;
   double residual = 0.0;
   Restraint restraint = Restraint::automatic;  // as resolved for this run
+  bool area_term = false;                      // as resolved for this run (ball model)
   std::vector<Eigen::Vector3d> displacements;  // global components per node
   meshes::RingProfile profile;
   std::vector<std::pair<std::string, double>> extras;  // further numbers for summary.json

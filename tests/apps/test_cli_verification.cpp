@@ -29,13 +29,22 @@ TEST_CASE("flexmem stiffness prints Kn, Ks (Eq. 25) and the lattice check, --jso
   REQUIRE(json.code == 0);
   CHECK(json.output.rfind("{\"normal_stiffness\": 270.6329", 0) == 0);
   CHECK(json.output.find("\"shear_stiffness\": 90.2109") != std::string::npos);
+  // Area-term model: Kn = 2 E t / (sqrt(3) (1 + nu)) = 360.844 N/m, kA = E t (3 nu - 1) / (2 (1 - nu^2)) = -78.125 N/m
+  // for E = 1.25 MPa, t = 0.3 mm, nu = 0.2 (by hand).
+  CHECK(json.output.find("\"area_model_normal_stiffness\": 360.84") != std::string::npos);
+  CHECK(json.output.find("\"area_stiffness\": -78.125") != std::string::npos);
+  // nu = 0.49: no pair-only lattice, the area model still matches plane stress.
+  const Run latex = run("stiffness --poisson 0.49");
+  REQUIRE(latex.code == 0);
+  CHECK(latex.output.find("not possible") != std::string::npos);
+  CHECK(latex.output.find("(round-off: equivalent)") != std::string::npos);
 }
 
 TEST_CASE("flexmem stiffness / verify reject bad input with exit 1 or 2 and a clear message", "[apps][verify]") {
-  Run r = run("stiffness --poisson 0.4");
+  Run r = run("stiffness --poisson 0.5");
   CHECK(r.code == 1);
-  CHECK(r.output.find("1/3") != std::string::npos);
-  CHECK(r.output.find("--model fem") != std::string::npos);
+  CHECK(r.output.find("poisson = 0.5") != std::string::npos);
+  CHECK(r.output.find("(-1, 0.5)") != std::string::npos);
   r = run("stiffness --youngs -5");
   CHECK(r.code == 1);
   CHECK(r.output.find("youngs") != std::string::npos);
@@ -44,7 +53,12 @@ TEST_CASE("flexmem stiffness / verify reject bad input with exit 1 or 2 and a cl
 
   const auto dir = fresh_dir("flexmem_cli_verify_bad");
   CHECK(run("verify --load twist --out " + dir.string()).code == 2);
-  CHECK(run("verify --model ball --poisson 0.45 --ratio 8 --out " + dir.string()).code == 1);
+  r = run("verify --model ball --poisson 0.45 --area-term off --ratio 8 --out " + dir.string());
+  CHECK(r.code == 1);
+  CHECK(r.output.find("area-term = off with poisson = 0.45") != std::string::npos);
+  r = run("verify --model fem --area-term on --ratio 8 --out " + dir.string());
+  CHECK(r.code == 1);
+  CHECK(r.output.find("only the ball model takes an area term") != std::string::npos);
   CHECK(run("verify --model fem --force -1 --ratio 8 --out " + dir.string()).code == 1);
   CHECK(run("verify --model fem --youngs 0 --ratio 8 --out " + dir.string()).code == 1);
   CHECK(run("verify --model fem --mesh /nonexistent.msh --out " + dir.string()).code == 1);
@@ -76,7 +90,8 @@ TEST_CASE("flexmem convergence --quick writes convergence.csv with the documente
   std::ifstream in(dir / "convergence.csv");
   std::string header;
   std::getline(in, header);
-  CHECK(header == "ratio,actual_ratio,nodes,model,load,numeric,analytic,rel_error,analytic_nominal,rel_error_nominal,seconds");
+  CHECK(header == "ratio,actual_ratio,nodes,model,load,numeric,analytic,rel_error,analytic_nominal,rel_error_nominal,seconds,"
+                 "poisson,area_term,lateral_rel_error");
   int rows = 0;
   for (std::string line; std::getline(in, line);) ++rows;
   CHECK(rows == 6);  // 3 ratios x (ball, fem)

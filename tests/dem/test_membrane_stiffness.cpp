@@ -40,9 +40,10 @@ TEST_CASE("Numerical lattice sum of Eq. 16 equals plane-stress elasticity for -1
   }
 }
 
-TEST_CASE("The ball model rejects nu > 1/3 and points to the FEM model", "[dem][stiffness]") {
+TEST_CASE("The pair-bond ball model rejects nu > 1/3 and points to the area term and the FEM model", "[dem][stiffness]") {
   REQUIRE_THROWS_AS(dem::shear_stiffness(1e6, 0.4, 1e-3), Error);
-  REQUIRE_THROWS_WITH(dem::normal_stiffness(1e6, 0.49, 1e-3), Catch::Contains("1/3") && Catch::Contains("--model fem"));
+  REQUIRE_THROWS_WITH(dem::normal_stiffness(1e6, 0.49, 1e-3),
+                      Catch::Contains("1/3") && Catch::Contains("area term") && Catch::Contains("fem model"));
   REQUIRE_THROWS_WITH(dem::normal_stiffness(-1e6, 0.2, 1e-3), Catch::Contains("youngs"));
   REQUIRE_THROWS_WITH(dem::normal_stiffness(1e6, 0.2, 0.0), Catch::Contains("thickness"));
   REQUIRE_THROWS_AS(dem::normal_stiffness(1e6, -1.0, 1e-3), Error);

@@ -83,9 +83,15 @@ TEST_CASE("triaxial case: out-of-range and wrongly typed values", "[triaxial_cas
 }
 
 TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]") {
-  // nu > 1/3 cannot be represented by the ball lattice (Eq. 25: Ks < 0), but is fine for a rigid wall.
-  std::string e = error_of("[membrane]\npoisson = 0.45\n");
-  CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("1/3"));
+  // nu > 1/3 cannot be represented by the pair bonds alone (Eq. 25: Ks < 0): the area term takes it
+  // (auto), "off" is refused; the ball membrane takes nu < 0.5, "on" is refused for the FEM membrane.
+  CHECK(error_of("[membrane]\npoisson = 0.45\n").empty());
+  std::string e = error_of("[membrane]\npoisson = 0.45\narea_term = \"off\"\n");
+  CHECK_THAT(e, Catch::Contains("membrane.area_term = off with poisson = 0.45") && Catch::Contains("1/3"));
+  CHECK_THAT(error_of("[membrane]\npoisson = 0.5\n"), Catch::Contains("membrane.poisson") && Catch::Contains("(-1, 0.5)"));
+  CHECK_THAT(error_of("[test]\nboundary = \"fem\"\n[membrane]\narea_term = \"on\"\n"),
+             Catch::Contains("membrane.area_term") && Catch::Contains("only the ball membrane"));
+  CHECK_THAT(error_of("[membrane]\narea_term = \"maybe\"\n"), Catch::Contains("membrane.area_term"));
   CHECK(error_of("[test]\nboundary = \"rigid\"\n[membrane]\npoisson = 0.45\n").empty());
   CHECK(error_of("[test]\nboundary = \"fem\"\n[membrane]\npoisson = 0.5\n").empty());  // the FEM membrane takes nearly incompressible latex
   CHECK_THAT(error_of("[membrane]\npoisson = 0.6\n"), Catch::Contains("membrane.poisson") && Catch::Contains("(-1, 0.5]"));

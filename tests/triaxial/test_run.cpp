@@ -168,6 +168,21 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   check_resumed_run(parts, whole, a);
 }
 
+TEST_CASE("triaxial run: ball membrane at nu = 0.49 (area term) carries the cell pressure, resume is bitwise", "[triaxial_run]") {
+  TriaxialCase c = tiny_case("ball");
+  c.membrane.poisson = 0.49;  // latex: the area term is switched on (auto)
+  const auto whole = fresh_dir("triaxial-ball49-whole");
+  const TriaxialSummary a = run_triaxial(c, quiet(whole));
+  REQUIRE(a.finished);
+  const HistoryRow* start = first_shear_row(read_run(whole));
+  REQUIRE(start != nullptr);
+  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
+  // Interrupted 3000 steps before the end: the area terms come back from the checkpoint.
+  const auto parts = fresh_dir("triaxial-ball49-parts");
+  CHECK_FALSE(run_triaxial(c, quiet(parts, a.steps - 3000)).finished);
+  check_resumed_run(parts, whole, a);
+}
+
 TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
   const TriaxialCase c = tiny_case("fem");
   const auto whole = fresh_dir("triaxial-fem-whole");

@@ -134,14 +134,18 @@ TEST_CASE("Nominal bond length: rows at 2r bonds distort the lattice and the bal
   const auto fem = verification::run_verification(c);
   CHECK(fem.rel_error == Approx(0.0).margin(3e-3));  // the continuum does not care about triangle shape
   c.model = MembraneModel::ball;
+  c.area_term = dem::AreaTermMode::off;  // the paper's model: one Kn, Ks for every bond
   const auto ball = verification::run_verification(c);
   CHECK(std::abs(ball.rel_error) > 3 * std::abs(fem.rel_error));
+  c.area_term = dem::AreaTermMode::automatic;  // on for a lattice that is not regular: the CST again
+  CHECK(verification::run_verification(c).numeric == Approx(fem.numeric).epsilon(1e-9));
 }
 
 TEST_CASE("Verification input errors name the parameter, outputs are complete files", "[coupling][verify]") {
   auto c = make_case(VerificationLoad::tension, MembraneModel::ball, 10);
   c.poisson = 0.45;
-  REQUIRE_THROWS_WITH(verification::run_verification(c), Catch::Contains("poisson") && Catch::Contains("fem"));
+  c.area_term = dem::AreaTermMode::off;  // pair bonds alone: nu <= 1/3
+  REQUIRE_THROWS_WITH(verification::run_verification(c), Catch::Contains("poisson = 0.45") && Catch::Contains("area-term"));
   c.model = MembraneModel::fem;
   REQUIRE_NOTHROW(verification::validate(c));
   c.force = 0.0;

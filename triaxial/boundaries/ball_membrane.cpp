@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "dem/area_term.hpp"
 #include "dem/membrane_stiffness.hpp"
 #include "meshes/hex_cylinder.hpp"
 #include "triaxial/run_detail.hpp"
@@ -35,15 +36,46 @@ Installation BallMembrane::install() {
                 " m is not smaller than the specimen particles (radius_min " + fmt("%.4g", c.specimen.radius_min) + " m)");
   }
 
-  // Eq. 25 bond stiffnesses; the membrane's mass is scaled so it does not limit the time step (§3.3.2).
+  // Eq. 25 bond stiffnesses, or with the area term (docs/area_term.md) each edge's triangle shares
+  // (Ks = 0) and one area term per triangle; the membrane's mass is scaled so it does not limit
+  // the time step (§3.3.2).
+  const bool area = uses_area_term(c);
   dem::BondParams bond;
-  bond.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
-  bond.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
-  bond.normal_damping_ratio = bond.shear_damping_ratio = mp.damping_ratio;
+  std::vector<int> edge_params;  // per unique edge: index into the bond params added below
+  std::vector<dem::BondParams> params;
+  const auto edges = meshes::unique_edges(hex.mesh);
+  double area_node_stiffness = 0.0;
+  if (area) {
+    area_terms_ = dem::make_area_terms(hex.mesh.triangles, hex.mesh.nodes, mp.young_modulus, mp.poisson, mp.thickness);
+    const std::vector<dem::EdgeSpring> springs = dem::edge_springs(area_terms_);  // sorted like unique_edges
+    for (const dem::EdgeSpring& e : springs) {
+      // Equal shares (interior, boundary) share one params entry; round-off apart counts as equal.
+      int found = -1;
+      for (std::size_t k = 0; k < params.size(); ++k)
+        if (std::abs(params[k].normal_stiffness - e.stiffness) <= 1e-9 * e.stiffness) found = static_cast<int>(k);
+      if (found < 0) {
+        dem::BondParams b;
+        b.normal_stiffness = e.stiffness;
+        b.normal_damping_ratio = b.shear_damping_ratio = mp.damping_ratio;
+        params.push_back(b);
+        found = static_cast<int>(params.size()) - 1;
+      }
+      edge_params.push_back(found);
+    }
+    for (double k : dem::area_term_node_stiffness(area_terms_, hex.mesh.nodes)) area_node_stiffness = std::max(area_node_stiffness, k);
+    bond = params.front();
+    for (const dem::BondParams& b : params) bond.normal_stiffness = std::max(bond.normal_stiffness, b.normal_stiffness);
+  } else {
+    bond.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    bond.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    bond.normal_damping_ratio = bond.shear_damping_ratio = mp.damping_ratio;
+    params.push_back(bond);
+    edge_params.assign(edges.size(), 0);
+  }
   const double dt_specimen = d.critical_time_step();
   const double m = 4.0 / 3.0 * M_PI * std::pow(hex.ball_radius, 3) * mp.density;
-  // Bound of a membrane ball's diagonal stiffness: six bonds and three specimen contacts.
-  const double kt = 6.0 * std::max(bond.normal_stiffness, bond.shear_stiffness) +
+  // Bound of a membrane ball's diagonal stiffness: six bonds, its area terms and three specimen contacts.
+  const double kt = 6.0 * std::max(bond.normal_stiffness, bond.shear_stiffness) + area_node_stiffness +
                     3.0 * std::max(mp.contact_normal_stiffness, mp.contact_shear_stiffness);
   const double kr = 6.0 * bond.shear_stiffness + 3.0 * mp.contact_shear_stiffness;
   double scale = 1.0;
@@ -65,19 +97,20 @@ Installation BallMembrane::install() {
   }
   if (!state.neighbour_reference.empty())
     for (int k = 0; k < count_; ++k) state.neighbour_reference.push_back(state.particles.position[first_ + k]);
-  state.bond_params.push_back(bond);
-  const int params = static_cast<int>(state.bond_params.size()) - 1;
-  const auto edges = meshes::unique_edges(hex.mesh);
-  for (const auto& e : edges) {
+  const int first_params = static_cast<int>(state.bond_params.size());
+  for (const dem::BondParams& b : params) state.bond_params.push_back(b);
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const meshes::Edge& e = edges[k];
     dem::Bond b;
     b.i = first_ + e.nodes[0];
     b.j = first_ + e.nodes[1];
-    b.params = params;
+    b.params = first_params + edge_params[k];
     b.rest_length = (state.particles.position[b.i] - state.particles.position[b.j]).norm();
     state.bonds.push_back(b);
   }
   state.forces_current = false;  // the membrane contacts are not in the stored forces
   d.put_state(state);
+  register_area_terms();
 
   find_bands(membrane_positions());
   if (mp.auto_density) scale *= raise_membrane_mass(dt_specimen);
@@ -87,8 +120,11 @@ Installation BallMembrane::install() {
   in.description = "membrane: " + std::to_string(hex.balls_per_ring) + " balls per ring x " +
                    std::to_string(hex.rows + 2 * hex.extension_rows) + " rows = " + std::to_string(count_) + " balls, r = " +
                    fmt("%.5g", hex.ball_radius) + " m, R = " + fmt("%.5g", hex.radius) + " m (R/r = " + fmt("%.2f", hex.ratio) +
-                   "), " + std::to_string(edges.size()) + " bonds, Kn = " + fmt("%.5g", bond.normal_stiffness) +
-                   " N/m, Ks = " + fmt("%.5g", bond.shear_stiffness) + " N/m (Eq. 25), mass scale " + fmt("%.4g", scale) +
+                   "), " + std::to_string(edges.size()) + " bonds, " +
+                   (area ? "with the area term: Kn = " + fmt("%.5g", bond.normal_stiffness) + " N/m (boundary bonds half), Ks = 0, kA = " +
+                               fmt("%.5g", area_terms_.front().area_stiffness) + " N/m on " + std::to_string(area_terms_.size()) + " triangles"
+                         : "Kn = " + fmt("%.5g", bond.normal_stiffness) + " N/m, Ks = " + fmt("%.5g", bond.shear_stiffness) + " N/m (Eq. 25)") +
+                   ", mass scale " + fmt("%.4g", scale) +
                    (mp.auto_density ? " (automatic)" : "") + ", " + std::to_string(band_.size()) + " clamped band balls";
   in.triangles = triangles_;
   in.ball_radius = ball_radius_;
@@ -173,11 +209,31 @@ double BallMembrane::outward_contact_force() const {
   return sum;
 }
 
+void BallMembrane::register_area_terms() {
+  area_registration_.reset();
+  if (area_terms_.empty()) return;
+  area_registration_ = ctx_.dem.add_force_contributor(
+      "membrane area term", [this](dem::Particles& p, double) { dem::add_area_term_forces(area_terms_, p.position, p.force, first_); });
+}
+
+// One row per triangle: nodes, rest lengths, rest area, edge shares, area stiffness, couplings.
+constexpr std::size_t area_term_columns = 14;
+
 void BallMembrane::save_own(BoundaryState& s) const {
   s.put("first_particle", double(first_));
   s.put("node_count", double(count_));
   s.put("membrane_radius", membrane_radius_);
   s.put("ball_radius", ball_radius_);
+  BoundaryState::Table table{area_term_columns, {}};
+  for (const dem::AreaTerm& t : area_terms_) {
+    for (int n : t.nodes) table.values.push_back(n);
+    for (double v : t.rest_length) table.values.push_back(v);
+    table.values.push_back(t.rest_area);
+    for (double v : t.edge_stiffness) table.values.push_back(v);
+    table.values.push_back(t.area_stiffness);
+    for (double v : t.coupling) table.values.push_back(v);
+  }
+  s.put("area_terms", std::move(table));
 }
 
 void BallMembrane::restore_own(const BoundaryState& s) {
@@ -185,6 +241,24 @@ void BallMembrane::restore_own(const BoundaryState& s) {
   count_ = static_cast<int>(s.scalar("node_count"));
   membrane_radius_ = s.scalar("membrane_radius");
   ball_radius_ = s.scalar("ball_radius");
+  area_terms_.clear();
+  if (s.tables().count("area_terms")) {  // older checkpoints have none: no area term
+    const std::vector<double>& v = s.table("area_terms", area_term_columns).values;
+    for (std::size_t row = 0; row + area_term_columns <= v.size(); row += area_term_columns) {
+      dem::AreaTerm t;
+      const double* x = v.data() + row;
+      for (int k = 0; k < 3; ++k) {
+        t.nodes[k] = static_cast<int>(x[k]);
+        t.rest_length[k] = x[3 + k];
+        t.edge_stiffness[k] = x[7 + k];
+        t.coupling[k] = x[11 + k];
+      }
+      t.rest_area = x[6];
+      t.area_stiffness = x[10];
+      area_terms_.push_back(t);
+    }
+  }
+  register_area_terms();
 }
 
 }  // namespace flexmem::triaxial

@@ -2,8 +2,12 @@
 // The bonded-ball membrane (test.boundary "ball", paper §3): balls on the nodes of the hex
 // cylinder mesh at R_wall + gap r, joined by Eq. 25 bonds along the mesh edges, DEM particles
 // after the specimen's (ids first_ .. first_ + count_ - 1), stepped with it by the engine.
+// With the area term (membrane.area_term, docs/area_term.md) the bonds take their triangles'
+// shares and each triangle adds an area term, a force contributor of the engine.
 #include <vector>
 
+#include "dem/area_term.hpp"
+#include "dem/force_contributors.hpp"
 #include "triaxial/boundaries/membrane_boundary.hpp"
 
 namespace flexmem::triaxial {
@@ -35,10 +39,13 @@ class BallMembrane final : public MembraneBoundary {
   // membrane's mass while that raises the engine's estimate; stop when something else (specimen
   // contacts) limits it. Returns the factor applied.
   double raise_membrane_mass(double dt_specimen);
+  void register_area_terms();  // (re)registers the contributor; none without area terms
   void scale_membrane_mass(double factor);
 
   int first_ = -1, count_ = 0;  // membrane node k is particle first_ + k
   double membrane_radius_ = 0.0, ball_radius_ = 0.0;  // m, R and r of the installed mesh
+  std::vector<dem::AreaTerm> area_terms_;             // membrane-local node ids; empty: pair bonds only
+  dem::ForceRegistration area_registration_;
 };
 
 }  // namespace flexmem::triaxial
