@@ -11,8 +11,15 @@ endif()
 option(FLEXMEM_WERROR "Treat warnings as errors (CI)" OFF)
 option(FLEXMEM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 option(FLEXMEM_TESTS "Build the Catch2 test suite" ON)
+option(FLEXMEM_PYTHON "Build the Python module flexmem (pybind11, python/)" ON)
 
 include(cmake/Dependencies.cmake)
+if(FLEXMEM_PYTHON)
+  # The Python module links the layer libraries into a shared object. Without interposition the
+  # code is optimised as the executables' default position-independent code is.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -28,7 +35,7 @@ if(FLEXMEM_SANITIZE)
 endif()
 
 # One library per folder; dependencies point one way (docs/architecture.md):
-#   apps -> {report, bench}; report -> {triaxial, verification} -> {coupling, io} -> {dem, fem} -> {meshes, linalg} -> core
+#   {apps, python} -> {report, bench}; report -> {triaxial, verification} -> {coupling, io} -> {dem, fem} -> {meshes, linalg} -> core
 add_subdirectory(core)
 add_subdirectory(meshes)
 add_subdirectory(linalg)
@@ -41,6 +48,9 @@ add_subdirectory(verification)
 add_subdirectory(report)
 add_subdirectory(bench)
 add_subdirectory(apps)
+if(FLEXMEM_PYTHON)
+  add_subdirectory(python)
+endif()
 if(FLEXMEM_TESTS)
   enable_testing()
   add_subdirectory(tests)

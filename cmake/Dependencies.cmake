@@ -63,6 +63,20 @@ if(FLEXMEM_TESTS)
   flexmem_require(CATCH2_FOUND "Catch2 v2 (catch2/catch.hpp)" catch2)
 endif()
 
+if(FLEXMEM_PYTHON)
+  # Debian's interpreter (its numpy, h5py, pytest), not whatever python3 comes first on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the flexmem module and its tests")
+  endif()
+  find_package(Python3 3.11 QUIET COMPONENTS Interpreter Development.Module)
+  flexmem_require(Python3_FOUND "Python 3.11 headers (Python3_EXECUTABLE=${Python3_EXECUTABLE})" python3-dev)
+  find_package(pybind11 2.10 QUIET CONFIG)
+  flexmem_require(pybind11_FOUND "pybind11 2.10" "pybind11-dev python3-pybind11")
+  # Relative to the install prefix; Debian's python3 reads <prefix>/lib/python3.X/dist-packages for /usr/local.
+  set(FLEXMEM_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+      CACHE STRING "Where cmake --install puts the flexmem Python module (relative to CMAKE_INSTALL_PREFIX)")
+endif()
+
 # One library per layer folder, built from every .cpp in it (INTERFACE while it has none).
 function(flexmem_layer_library name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -42,3 +42,29 @@ flexmem_test_folder(triaxial flexmem_triaxial)
 flexmem_test_folder(verification flexmem_verification)
 flexmem_test_folder(report flexmem_report)
 flexmem_test_folder(apps flexmem_triaxial)
+
+# The Python module: each pytest file of tests/python and each example script is one CTest entry,
+# run with the interpreter the module was built for.
+if(FLEXMEM_PYTHON)
+  if(FLEXMEM_SANITIZE)
+    message(STATUS "flexmem: the Python tests are not registered in a sanitizer build (an uninstrumented "
+                   "python3 cannot host the ASan runtime without LD_PRELOAD); the module is still built")
+  else()
+    set(python_env "PYTHONPATH=$<TARGET_FILE_DIR:flexmem_python>" "FLEXMEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                   "PYTHONDONTWRITEBYTECODE=1" "MPLBACKEND=Agg")
+    file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+    foreach(file ${python_tests})
+      get_filename_component(name ${file} NAME)
+      add_test(NAME "python: ${name}"
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                       --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest/${name} ${file})
+      set_tests_properties("python: ${name}" PROPERTIES ENVIRONMENT "${python_env}")
+    endforeach()
+    file(GLOB examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.py)
+    foreach(file ${examples})
+      get_filename_component(name ${file} NAME)
+      add_test(NAME "examples: ${name}" COMMAND ${Python3_EXECUTABLE} ${file} ${CMAKE_CURRENT_BINARY_DIR}/examples/${name}.out)
+      set_tests_properties("examples: ${name}" PROPERTIES ENVIRONMENT "${python_env}")
+    endforeach()
+  endif()
+endif()

@@ -1,0 +1,22 @@
+#pragma once
+// The parts of the Python module, one concern per file; module.cpp puts them together.
+#include <pybind11/pybind11.h>
+
+#include <functional>
+#include <string>
+
+namespace flexmem::python {
+
+namespace py = pybind11;
+
+void bind_case(py::module_& m);          // case_binding.cpp: Case, its keys, case_keys()
+void bind_runs(py::module_& m);          // run_binding.cpp: run_triaxial, resume_triaxial, compare
+void bind_run_folder(py::module_& m);    // run_folder.cpp: read_run
+void bind_verification(py::module_& m);  // verification_binding.cpp: verify, convergence
+
+// Runs `work` with the GIL released and SIGINT/SIGTERM caught (triaxial/stop_signal.hpp): a run
+// stopped by Ctrl-C has written its checkpoint and returns; then KeyboardInterrupt is raised with
+// `resume_hint` (SIGTERM is raised again, as if it had come after the checkpoint).
+void run_interruptible(const std::function<void()>& work, const std::string& resume_hint);
+
+}  // namespace flexmem::python
