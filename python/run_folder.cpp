@@ -38,6 +38,7 @@ struct RunFolder {
   std::vector<std::string> columns;
   py::array_t<double> table;  // (rows, columns)
   py::array_t<std::int64_t> membrane_triangles;
+  py::array_t<double> membrane_reference;  // (nodes, 3) as installed, where the run wrote it
   std::vector<RunSnapshot> snapshots;
 };
 
@@ -63,9 +64,8 @@ py::array_t<double> doubles(const io::H5File& f, const std::string& path, std::u
   return array(f.read_doubles(path), f.shape(path));
 }
 py::array_t<std::int64_t> ints(const io::H5File& f, const std::string& path, std::uint64_t width) {
-  if (!f.exists(path)) return array(std::vector<std::int64_t>{}, {0, width});
-  std::vector<std::uint64_t> shape = f.shape(path);
-  return array(f.read_int64(path), shape);
+  if (!f.exists(path)) return array(std::vector<std::int64_t>{}, width ? std::vector<std::uint64_t>{0, width} : std::vector<std::uint64_t>{0});
+  return array(f.read_int64(path), f.shape(path));
 }
 
 void read_record(const io::H5File& f, const std::string& g, RunFolder& run) {
@@ -79,6 +79,7 @@ void read_record(const io::H5File& f, const std::string& g, RunFolder& run) {
   if (shape.size() != 2) shape = {0, run.columns.size()};
   run.table = array(f.read_doubles(g + "/history/table"), shape);
   run.membrane_triangles = ints(f, g + "/membrane/triangles", 3);
+  run.membrane_reference = doubles(f, g + "/membrane/reference", 3);
   const std::int64_t count = f.read_attribute_int64(g + "/snapshots", "count");
   for (std::int64_t k = 0; k < count; ++k) {
     char name[32];
@@ -98,6 +99,16 @@ void read_record(const io::H5File& f, const std::string& g, RunFolder& run) {
     s.arrays["pdf_density"] = doubles(f, sg + "/pdf/density", 0);
     s.arrays["profile_z"] = doubles(f, sg + "/profile/z", 0);
     s.arrays["profile_radius"] = doubles(f, sg + "/profile/radius", 0);
+    // Fields (empty where the run or its version wrote none): per particle, per membrane node, per triangle.
+    s.arrays["particle_displacement_shear"] = doubles(f, sg + "/particles/displacement_shear", 3);
+    s.arrays["particle_contact_count"] = ints(f, sg + "/particles/contact_count", 0);
+    s.arrays["particle_mean_stress"] = doubles(f, sg + "/particles/mean_stress", 0);
+    s.arrays["membrane_displacement_install"] = doubles(f, sg + "/membrane/displacement_install", 3);
+    s.arrays["membrane_displacement_shear"] = doubles(f, sg + "/membrane/displacement_shear", 3);
+    s.arrays["membrane_contact_pressure"] = doubles(f, sg + "/membrane/contact_pressure", 0);
+    for (const char* name : {"strain_major", "strain_minor", "strain_hoop", "strain_axial", "tension_major", "tension_minor",
+                             "tension_hoop", "tension_axial"})
+      s.arrays[py::str(std::string("membrane_") + name)] = doubles(f, sg + "/membrane/" + name, 0);
     run.snapshots.push_back(std::move(s));
   }
 }
@@ -138,6 +149,7 @@ void read_history_csv(const fs::path& path, RunFolder& run) {
   }
   run.table = array(values, {rows, run.columns.size()});
   run.membrane_triangles = array(std::vector<std::int64_t>{}, {0, 3});
+  run.membrane_reference = array(std::vector<double>{}, {0, 3});
 }
 
 RunFolder read_run(const fs::path& dir) {
@@ -185,7 +197,9 @@ py::dict history(const RunFolder& run, const std::vector<int>& stages) {
 }  // namespace
 
 void bind_run_folder(py::module_& m) {
-  py::class_<RunSnapshot>(m, "Snapshot", "One snapshot of a triaxial run; arrays in SI units, positions (n, 3).")
+  py::class_<RunSnapshot>(m, "Snapshot",
+                          "One snapshot of a triaxial run; arrays in SI units, vectors (n, 3), membrane strains and tensions\n"
+                          "per triangle (README.md, fields); an array the run did not write is empty.")
       .def_readonly("axial_strain", &RunSnapshot::axial_strain)
       .def_readonly("time", &RunSnapshot::time)
       .def_readonly("step", &RunSnapshot::step)
@@ -211,6 +225,7 @@ void bind_run_folder(py::module_& m) {
         return history(r, {static_cast<int>(triaxial::TriaxialStage::shear), static_cast<int>(triaxial::TriaxialStage::done)});
       }, "{column: array}, the shearing rows only")
       .def_readonly("membrane_triangles", &RunFolder::membrane_triangles, "(m, 3) indices into Snapshot.membrane_position")
+      .def_readonly("membrane_reference", &RunFolder::membrane_reference, "(nodes, 3) membrane as installed (empty: none written)")
       .def_readonly("snapshots", &RunFolder::snapshots)
       .def("__repr__", [](const RunFolder& r) {
         return "<flexmem.RunFolder " + r.dir.string() + ": " + std::to_string(r.table.shape(0)) + " history rows, " +

@@ -56,6 +56,18 @@ def test_ball_snapshots_hold_the_specimen_and_the_membrane(ball_run):
         s.no_such_array
 
 
+def test_ball_snapshot_fields_agree_with_positions_and_contacts(ball_run):
+    case, summary, run = ball_run
+    first, last = run.snapshots[0], run.snapshots[-1]
+    # Displacement since the start of shear, and the first snapshot is taken there (axial strain 0).
+    np.testing.assert_allclose(last.particle_displacement_shear, last.particle_position - first.particle_position, atol=1e-12)
+    np.testing.assert_allclose(last.membrane_displacement_shear, last.membrane_position - first.membrane_position, atol=1e-12)
+    # Every specimen-specimen contact counts once at each of its two spheres.
+    assert last.particle_contact_count.sum() == 2 * len(last.contact_pairs)
+    assert last.membrane_strain_hoop.shape == (len(run.membrane_triangles),)
+    assert run.membrane_reference.shape == (summary.membrane_balls, 3)
+
+
 def test_history_csv_reads_the_same_history(ball_run, tmp_path):
     case, summary, run = ball_run
     only_csv = tmp_path / "csv"
