@@ -57,7 +57,7 @@ if(FLEXMEM_PYTHON)
       get_filename_component(name ${file} NAME)
       add_test(NAME "python: ${name}"
                COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                       --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest/${name} ${file})
+                       --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-${name} ${file})
       set_tests_properties("python: ${name}" PROPERTIES ENVIRONMENT "${python_env}")
     endforeach()
     file(GLOB examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.py)
