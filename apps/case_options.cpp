@@ -10,6 +10,9 @@ namespace flexmem::apps {
 void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_help, const std::string& out_help) {
   cmd.add_option("case", o.case_file, case_help)->check(CLI::ExistingFile);
   cmd.add_option("--out,-o", o.out, out_help)->capture_default_str();
+  cmd.add_option("--set", o.set, "override one case key, as if edited in the file: --set membrane.thickness=0.6e-3 (repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
   cmd.add_flag("--quick", o.quick, "small fast version: ~150 particles, to at most 3 % axial strain");
   cmd.add_flag("--no-plots", o.no_plots, "do not draw the figures (scripts/plot_triaxial.py)");
   cmd.add_flag("--quiet,-q", o.quiet, "no progress lines");
@@ -17,7 +20,9 @@ void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_hel
 }
 
 triaxial::TriaxialCase load_case(const CaseOptions& o) {
-  triaxial::TriaxialCase c = o.case_file.empty() ? triaxial::default_triaxial_case() : triaxial::read_triaxial_case(o.case_file);
+  const std::vector<triaxial::CaseOverride> overrides = triaxial::parse_case_overrides(o.set);
+  triaxial::TriaxialCase c = o.case_file.empty() ? triaxial::parse_triaxial_case("", "", overrides)
+                                                 : triaxial::read_triaxial_case(o.case_file, overrides);
   if (o.quick) c = triaxial::quick_variant(c);
   if (o.threads >= 0) c.run.threads = o.threads;
   return c;

@@ -13,6 +13,7 @@ struct ConvergenceOptions {
   std::vector<double> ratios, poissons;
   std::vector<std::string> models = {"ball", "fem"}, loads = {"tension"};
   std::string bond_length = "lattice", end_bonds = "full", restraint = "auto", area_term = "auto";
+  std::vector<std::string> set;
   bool quick = false, no_plot = false;
   std::string out;
 };
@@ -32,6 +33,7 @@ void run(ConvergenceOptions o) {
   o.study.base.restraint = verification::parse_restraint(o.restraint);
   o.study.base.area_term = dem::parse_area_term_mode(o.area_term, "area-term");
   o.study.poissons = o.poissons;
+  verification::apply_base_overrides(o.study, o.set);
   o.study.plot = !o.no_plot;
   std::printf("%7s %8s %9s %8s %6s %4s %-17s %13s %11s %11s %11s %8s\n", "poisson", "ratio", "actual", "nodes", "model",
               "area", "load", "numeric", "rel_error", "rel_nominal", "rel_lateral", "seconds");
@@ -82,6 +84,10 @@ void add_convergence_command(CLI::App& app) {
   cmd->add_option("--restraint", o->restraint, "auto | symmetry | minimal")
       ->check(CLI::IsMember({"auto", "symmetry", "minimal"}))
       ->capture_default_str();
+  cmd->add_option("--set", o->set, "override one key of the base case after the options above: --set thickness=0.6e-3 "
+                                    "(repeatable; keys in README.md)")
+      ->take_all()
+      ->allow_extra_args(false);
   cmd->add_flag("--no-plot", o->no_plot, "write the CSV only");
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->callback([o] { run(*o); });

@@ -7,6 +7,7 @@
 
 #include "apps/case_options.hpp"
 #include "apps/commands.hpp"
+#include "triaxial/reuse_run.hpp"
 #include "triaxial/triaxial.hpp"
 #include "core/error.hpp"
 
@@ -16,7 +17,7 @@ namespace {
 struct TriaxialCommandOptions : CaseOptions {
   TriaxialCommandOptions() { out = "triaxial-out"; }
   std::string resume;
-  bool print_case = false;
+  bool print_case = false, reuse = false;
   long long stop_after_steps = -1;
 };
 
@@ -27,6 +28,10 @@ void print_summary(const triaxial::TriaxialSummary& s, const std::filesystem::pa
     // Exit code 1 so scripts notice; everything is kept for --resume.
     throw Error("interrupted in stage " + s.stage + " at step " + std::to_string(s.steps) +
                 "; continue with: flexmem triaxial --resume " + dir.string());
+  }
+  if (s.reused) {
+    std::printf("triaxial run already finished in %s (same case): nothing run\n", dir.c_str());
+    return;
   }
   std::printf("triaxial run finished: %s\n", dir.c_str());
   std::printf("  particles %lld, membrane balls or nodes %lld, steps %lld, time step %.4g s\n", static_cast<long long>(s.particles),
@@ -42,7 +47,8 @@ void run(const TriaxialCommandOptions& o) {
   options.quiet = o.quiet;
   options.stop_after_steps = o.stop_after_steps;
   if (!o.resume.empty()) {
-    if (!o.case_file.empty() || o.quick) throw Error("--resume continues a run as it was started: give no CASE.toml or --quick with it");
+    if (!o.case_file.empty() || o.quick || !o.set.empty())
+      throw Error("--resume continues a run as it was started: give no CASE.toml, --set or --quick with it");
     const auto summary = triaxial::resume_triaxial(o.resume, options);
     print_summary(summary, o.resume);
     if (summary.finished && !o.no_plots) make_figures(o.resume);
@@ -55,9 +61,9 @@ void run(const TriaxialCommandOptions& o) {
     return;
   }
   options.out_dir = o.out;
-  const auto summary = triaxial::run_triaxial(c, options);
+  const auto summary = o.reuse ? triaxial::run_or_reuse_triaxial(c, options) : triaxial::run_triaxial(c, options);
   print_summary(summary, o.out);
-  if (summary.finished && !o.no_plots) make_figures(o.out);
+  if (summary.finished && !summary.reused && !o.no_plots) make_figures(o.out);
 }
 
 }  // namespace
@@ -71,6 +77,9 @@ void add_triaxial_command(CLI::App& app) {
       " built-in default case (T1, ball membrane, small specimen). Keys: cases/README.md.");
   add_case_options(*cmd, *o, "TOML case file (cases/*.toml)", "output folder (history.csv, triaxial.h5, triaxial.xdmf, checkpoint.h5, PNGs)");
   cmd->add_option("--resume", o->resume, "continue the interrupted run in this folder")->check(CLI::ExistingDirectory);
+  cmd->add_flag("--reuse", o->reuse,
+                "keep a finished run of the same case in --out (nothing runs), continue an interrupted one; a run of another "
+                "case there is an error (default: a fresh run replaces it)");
   cmd->add_flag("--print-case", o->print_case, "print the resolved case (every key) as TOML and exit");
   cmd->add_option("--stop-after-steps", o->stop_after_steps, "testing: checkpoint and stop after this many steps")
       ->group("");  // hidden

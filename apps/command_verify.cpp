@@ -6,6 +6,7 @@
 
 #include "apps/commands.hpp"
 #include "io/atomic_file.hpp"
+#include "verification/case_keys.hpp"
 #include "verification/output.hpp"
 
 namespace flexmem::apps {
@@ -15,6 +16,7 @@ struct VerifyOptions {
   verification::VerificationCase c;
   std::string load = "tension", model = "ball", bond_length = "lattice", end_bonds = "full", restraint = "auto",
               area_term = "auto";
+  std::vector<std::string> set;
   std::string out;
 };
 
@@ -25,12 +27,13 @@ void run(VerifyOptions o) {
   o.c.end_bond_factor = o.end_bonds == "full" ? 1.0 : 0.5;
   o.c.restraint = verification::parse_restraint(o.restraint);
   o.c.area_term = dem::parse_area_term_mode(o.area_term, "area-term");
+  verification::apply_verification_overrides(o.c, o.set);
   verification::validate(o.c);
   io::ensure_writable_directory(o.out);  // fail before the solve, not after
   const verification::VerificationResult r = verification::run_verification(o.c);
   verification::write_verification_outputs(o.out, o.c, r);
   const char* what = o.c.load == verification::VerificationLoad::tension ? "elongation" : "mid-height radial displacement";
-  std::printf("%s, model %s: %d nodes, %d dofs, R/r requested %.4g, actual %.4g\n", o.load.c_str(), o.model.c_str(),
+  std::printf("%s, model %s: %d nodes, %d dofs, R/r requested %.4g, actual %.4g\n", verification::to_string(o.c.load).c_str(), verification::to_string(o.c.model).c_str(),
               r.nodes, r.dofs, o.c.cylinder.radius / meshes::requested_ball_radius(o.c.cylinder), r.actual_ratio);
   std::printf("%s: numeric %.10g m\n", what, r.numeric);
   std::printf("  analytic (actual dimensions: H %.6g m, R %.6g m)  %.10g m   rel. error %+.4e\n", r.geometry.height,
@@ -73,6 +76,9 @@ void add_verify_command(CLI::App& app) {
   cmd->add_option("--restraint", o->restraint, "zero-energy-mode restraints: auto | symmetry | minimal")
       ->check(CLI::IsMember({"auto", "symmetry", "minimal"}))
       ->capture_default_str();
+  cmd->add_option("--set", o->set, "override one key after the options above: --set thickness=0.6e-3 (repeatable; keys in README.md)")
+      ->take_all()
+      ->allow_extra_args(false);
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->callback([o] { run(*o); });
 }

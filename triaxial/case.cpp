@@ -269,6 +269,7 @@ const std::vector<Parameter>& triaxial_parameters() {
 TriaxialCase default_triaxial_case() { return TriaxialCase{}; }
 
 std::string where(const TriaxialCase& c, const std::string& key) {
+  if (const auto set = c.overrides.find(key); set != c.overrides.end()) return "--set " + key + "=" + set->second + ": ";
   const auto it = c.lines.find(key);
   if (c.source.empty()) return "";
   if (it == c.lines.end()) return c.source + ": ";
@@ -396,7 +397,68 @@ void validate(const TriaxialCase& c) {
   }
 }
 
-TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name) {
+CaseOverride parse_case_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error("--set " + text + ": expected key=value, for example --set membrane.thickness=0.6e-3");
+  auto trim = [](std::string s) {
+    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  };
+  return {trim(text.substr(0, eq)), trim(text.substr(eq + 1))};
+}
+
+std::vector<CaseOverride> parse_case_overrides(const std::vector<std::string>& texts) {
+  std::vector<CaseOverride> out;
+  for (const std::string& t : texts) out.push_back(parse_case_override(t));
+  return out;
+}
+
+namespace {
+
+// Puts each override into the parsed file's table, so that it goes through the same type,
+// range and consistency checks as a key written in the file.
+void apply_overrides(toml::table& root, const std::vector<CaseOverride>& overrides, TriaxialCase& c) {
+  for (const CaseOverride& o : overrides) {
+    const std::string shown = "--set " + o.key + "=" + o.value + ": ";
+    const Parameter* p = find_parameter(o.key);
+    if (!p) {
+      const std::string section = o.key.substr(0, o.key.find('.'));
+      const std::string known = known_keys(section);
+      throw Error(shown + "unknown key '" + o.key + "'; " +
+                  (known.empty() ? "known sections: " + known_sections() : "known keys in [" + section + "]: " + known));
+    }
+    if (o.value.empty()) throw Error(shown + "no value given for " + o.key + " (" + p->doc + ")");
+    toml::table parsed;
+    try {
+      const std::string text = "value = " + o.value, source = "--set";
+      parsed = toml::parse(text, source);
+    } catch (const toml::parse_error&) {
+    }
+    toml::node* node = parsed.get("value");
+    const bool wants_string = std::holds_alternative<std::string*>(p->ref(c));
+    const std::string section = p->key.substr(0, p->key.find('.')), name = p->key.substr(section.size() + 1);
+    toml::table* table = root[section].as_table();
+    if (!table) table = root.insert_or_assign(section, toml::table{}).first->second.as_table();
+    if (node && (!wants_string || node->is_string())) {
+      table->insert_or_assign(name, *node);
+    } else if (wants_string) {
+      table->insert_or_assign(name, o.value);  // a bare word: the string itself
+    } else {
+      throw Error(shown + "'" + o.value + "' is not a TOML value; " + p->key + " takes " +
+                  (std::holds_alternative<std::vector<double>*>(p->ref(c)) ? "an array of numbers like [0, 0.01]"
+                   : std::holds_alternative<bool*>(p->ref(c))              ? "true or false"
+                                                                            : "a number") +
+                  (p->unit.empty() || p->unit == "-" ? "" : " in " + p->unit) + " (" + p->doc + ")");
+    }
+    c.overrides[p->key] = o.value;
+  }
+}
+
+}  // namespace
+
+TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
+                                 const std::vector<CaseOverride>& overrides) {
   toml::table root;
   try {
     root = toml::parse(toml_text, source_name);
@@ -406,6 +468,7 @@ TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string
   }
   TriaxialCase c = default_triaxial_case();
   c.source = source_name;
+  apply_overrides(root, overrides, c);
   auto line_of = [](const toml::node& n) { return static_cast<int>(n.source().begin.line); };
   for (const auto& [section_key, section] : root) {
     const std::string section_name(section_key.str());
@@ -433,12 +496,12 @@ TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string
   return c;
 }
 
-TriaxialCase read_triaxial_case(const std::filesystem::path& path) {
+TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read case file '" + path.string() + "'");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_triaxial_case(text.str(), path.string());
+  return parse_triaxial_case(text.str(), path.string(), overrides);
 }
 
 std::string to_toml(const TriaxialCase& c) {

@@ -112,10 +112,21 @@ struct TriaxialCase {
   SettleParameters settle;
   OutputParameters output;
 
-  // Where the values came from, for messages: file path ("" = built-in) and key -> line.
+  // Where the values came from, for messages: file path ("" = built-in), key -> line, and the
+  // keys given as overrides (key -> the value text as given).
   std::string source;
   std::map<std::string, int> lines;
+  std::map<std::string, std::string> overrides;
 };
+
+// One `--set key=value`: the key as in the file ("membrane.thickness"), the value as TOML
+// ("0.6e-3", "[0, 0.01]", "true"); a string may be written without quotes ("fem").
+struct CaseOverride {
+  std::string key, value;
+};
+// Splits "key=value"; throws flexmem::Error naming the text if there is no '=' or no key.
+CaseOverride parse_case_override(const std::string& text);
+std::vector<CaseOverride> parse_case_overrides(const std::vector<std::string>& texts);
 
 // One documented key of the case file.
 using ValueRef = std::variant<double*, std::int64_t*, std::string*, bool*, std::vector<double>*>;
@@ -140,11 +151,13 @@ const std::vector<Parameter>& triaxial_parameters();
 // The built-in default case (T1, ball membrane, a few hundred particles, coarse membrane).
 TriaxialCase default_triaxial_case();
 
-// Reads a case file over the defaults and validates it. Throws flexmem::Error naming the file,
-// line, key, value and allowed range for syntax errors, unknown keys, wrong types and values
-// out of range or inconsistent.
-TriaxialCase read_triaxial_case(const std::filesystem::path& path);
-TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name);
+// Reads a case file over the defaults, applies the overrides to its keys (as if edited in the
+// file) and validates it. Throws flexmem::Error naming the file, line (or the --set), key, value
+// and allowed range for syntax errors, unknown keys, wrong types and values out of range or
+// inconsistent.
+TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides = {});
+TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
+                                 const std::vector<CaseOverride>& overrides = {});
 
 // Range and consistency checks (also for cases built in code); throws flexmem::Error.
 void validate(const TriaxialCase& c);
@@ -166,7 +179,7 @@ double membrane_radius(const TriaxialCase& c);            // m, R = R_wall + gap
 // lattice); throws flexmem::Error for "off" with nu > 1/3 or a value other than auto/on/off.
 bool uses_area_term(const TriaxialCase& c);
 
-// "file:line: " for a key read from a file, "" otherwise (for messages).
+// "file:line: " for a key read from a file, "--set key=value: " for an override, "" otherwise (for messages).
 std::string where(const TriaxialCase& c, const std::string& key);
 
 }  // namespace flexmem::triaxial

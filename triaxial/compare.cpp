@@ -6,6 +6,7 @@
 
 #include "io/atomic_file.hpp"
 #include "triaxial/checkpoint.hpp"
+#include "triaxial/reuse_run.hpp"
 #include "core/error.hpp"
 
 namespace flexmem::triaxial {
@@ -48,17 +49,25 @@ void require_finished(const TriaxialSummary& s, const std::filesystem::path& dir
 
 }  // namespace
 
-std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const CompareOptions& options) {
+void check_boundary_list(const std::vector<std::string>& boundaries) {
   const std::vector<std::string>& known = lateral_boundary_names();
   std::string allowed;
   for (const std::string& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
-  if (options.boundaries.empty()) throw Error("--boundaries: give at least one of " + allowed);
-  for (const std::string& b : options.boundaries) {
+  if (boundaries.empty()) throw Error("--boundaries: give at least one of " + allowed);
+  for (const std::string& b : boundaries) {
     if (std::find(known.begin(), known.end(), b) == known.end())
       throw Error("--boundaries: '" + b + "' is not a boundary; allowed: " + allowed);
-    if (std::count(options.boundaries.begin(), options.boundaries.end(), b) > 1)
+    if (std::count(boundaries.begin(), boundaries.end(), b) > 1)
       throw Error("--boundaries: '" + b + "' is given twice");
   }
+}
+
+bool run_finished(const std::filesystem::path& dir) {
+  return has_checkpoint(dir) && checkpoint_stage(dir) == TriaxialStage::done;
+}
+
+std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const CompareOptions& options) {
+  check_boundary_list(options.boundaries);
   io::ensure_writable_directory(options.out_dir);
   TriaxialOptions run_options;
   run_options.quiet = options.quiet;
@@ -108,6 +117,7 @@ std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const Comp
       row.wall_seconds = s.wall_seconds;
     }
     const TriaxialCheckpoint done = read_triaxial_checkpoint(row.run_dir / checkpoint_file_name);
+    require_same_case(done.record.case_toml, bc, row.run_dir);
     row.steps = done.dem.step;
     row.measures = shear_measures(done.record.history);
     rows.push_back(row);

@@ -40,7 +40,14 @@ struct BoundaryComparison {
   std::int64_t steps = 0;
 };
 
+// Throws flexmem::Error naming the entry unless `boundaries` lists known boundaries, each once.
+void check_boundary_list(const std::vector<std::string>& boundaries);
+
+// True if the run in `dir` has finished (its checkpoint is in stage done).
+bool run_finished(const std::filesystem::path& dir);
+
 // Runs (or continues) the comparison and writes DIR/compare.csv; returns one entry per boundary.
+// A finished boundary folder is read back, after checking that it was run with this case.
 std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const CompareOptions& options);
 
 // compare.csv: one row per boundary, columns named with units.

@@ -37,6 +37,7 @@ struct TriaxialOptions {
 
 struct TriaxialSummary {
   bool finished = false;     // false: interrupted, resumable
+  bool reused = false;       // a finished run read back, nothing ran (run_or_reuse_triaxial)
   std::string stage;         // where it stopped
   std::int64_t steps = 0;    // total DEM steps
   std::int64_t particles = 0, membrane_balls = 0;

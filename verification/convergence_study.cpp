@@ -8,6 +8,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/plot_script.hpp"
+#include "verification/case_keys.hpp"
 #include "core/error.hpp"
 
 namespace flexmem::verification {
@@ -34,6 +35,17 @@ double lateral_rel_error(const VerificationResult& v) {
   }
   if (!std::isfinite(numeric) || !(std::abs(analytic) > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   return (numeric - analytic) / std::abs(analytic);
+}
+
+void apply_base_overrides(ConvergenceStudy& study, const std::vector<std::string>& texts) {
+  for (const std::string& t : texts) {
+    const std::string key = t.substr(0, t.find('='));
+    if (key == "load" || key == "model" || key == "ratio") {
+      throw Error("--set " + t + ": the convergence study runs every " + key + " of --" + (key == "ratio" ? "ratios" : key + "s") +
+                  "; give it there");
+    }
+  }
+  apply_verification_overrides(study.base, texts);
 }
 
 std::vector<double> quick_ratios() { return {10, 15, 20}; }
@@ -92,6 +104,7 @@ std::vector<ConvergenceRow> run_convergence_study(const ConvergenceStudy& study,
     if (progress) progress(row);
     rows.push_back(std::move(row));
   }
+  io::write_file_atomically(dir / "study_case.txt", verification_case_text(study.base));
   io::write_file_atomically(dir / "convergence.csv", convergence_csv(rows));
   if (study.plot) plot_convergence(dir / "convergence.csv", dir / "convergence.png");
   return rows;

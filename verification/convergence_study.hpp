@@ -24,6 +24,10 @@ struct ConvergenceStudy {
 // closed form is 0 (nu = 0) or the load has none (clamped pressure).
 double lateral_rel_error(const VerificationResult& result);
 
+// `--set key=value` on the study's base case (verification/case_keys.hpp); load, model and ratio
+// are the study's own axes (--loads, --models, --ratios) and are refused here.
+void apply_base_overrides(ConvergenceStudy& study, const std::vector<std::string>& texts);
+
 // --quick: ratios 10, 15, 20 unless ratios were given explicitly.
 std::vector<double> quick_ratios();
 
@@ -41,8 +45,8 @@ struct ConvergenceRow {
 // empty where its closed form is 0).
 std::string convergence_csv(const std::vector<ConvergenceRow>& rows);
 
-// Runs the study, calling `progress` after each case; writes DIR/convergence.csv (atomically)
-// and, if plot, DIR/convergence.png through the plot script. Throws flexmem::Error.
+// Runs the study, calling `progress` after each case; writes DIR/convergence.csv and
+// DIR/study_case.txt (the resolved base case, every key) atomically and, if plot, DIR/convergence.png through the plot script. Throws flexmem::Error.
 std::vector<ConvergenceRow> run_convergence_study(const ConvergenceStudy& study, const std::filesystem::path& dir,
                                                   const std::function<void(const ConvergenceRow&)>& progress);
 
