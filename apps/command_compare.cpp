@@ -1,5 +1,6 @@
 // `flexmem compare`: rigid, ball and FEM boundaries on one consolidated specimen.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -7,6 +8,7 @@
 #include "apps/case_options.hpp"
 #include "apps/commands.hpp"
 #include "triaxial/compare.hpp"
+#include "triaxial/compare_ensemble.hpp"
 #include "core/error.hpp"
 
 namespace flexmem::apps {
@@ -15,6 +17,9 @@ namespace {
 struct CompareCommandOptions : CaseOptions {
   CompareCommandOptions() { out = "compare-out"; }
   std::string boundaries = "rigid,ball,fem";
+  std::string seeds;
+  int jobs = not_given;
+  static constexpr int not_given = -1000000;
 };
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -25,8 +30,29 @@ std::vector<std::string> split_list(const std::string& text) {
   return out;
 }
 
+void run_seeds(const CompareCommandOptions& o, const triaxial::TriaxialCase& c) {
+  triaxial::CompareEnsembleOptions options;
+  options.out_dir = o.out;
+  options.boundaries = split_list(o.boundaries);
+  options.seeds = triaxial::parse_seed_list(o.seeds);
+  options.jobs = o.jobs == CompareCommandOptions::not_given ? 1 : o.jobs;
+  options.threads = o.threads;
+  options.plot = !o.no_plots;
+  options.quiet = o.quiet;
+  options.executable = std::filesystem::read_symlink("/proc/self/exe");
+  const auto r = triaxial::run_compare_ensemble(c, options);
+  std::printf("ensemble of %zu seeds (%zu reused, %zu run now): %s/ensemble.csv, %s/ensemble_differences.csv\n",
+              options.seeds.size(), r.reused.size(), r.ran.size(), o.out.c_str(), o.out.c_str());
+  if (!r.figures.empty()) std::printf("%s\n", r.figures.c_str());
+}
+
 void run(const CompareCommandOptions& o) {
+  if (o.seeds.empty() && o.jobs != CompareCommandOptions::not_given) throw Error("--jobs " + std::to_string(o.jobs) + " runs seeds in parallel: give --seeds with it");
   const triaxial::TriaxialCase c = load_case(o);
+  if (!o.seeds.empty()) {
+    run_seeds(o, c);
+    return;
+  }
   triaxial::CompareOptions options;
   options.out_dir = o.out;
   options.boundaries = split_list(o.boundaries);
@@ -60,6 +86,10 @@ void add_compare_command(CLI::App& app) {
   add_case_options(*cmd, *o, "TOML case file (cases/*.toml); its test.boundary is ignored",
                    "output folder: consolidated/, one folder per boundary, compare.csv, overlay PNGs");
   cmd->add_option("--boundaries", o->boundaries, "comma-separated list of rigid, ball, fem")->capture_default_str();
+  cmd->add_option("--seeds", o->seeds,
+                  "run every seed (1-8, 1,4,9), one process each, into DIR/seed-<n>/, and write the mean and standard error "
+                  "per boundary (DIR/ensemble.csv, ensemble_differences.csv, ensemble_*.png)");
+  cmd->add_option("--jobs,-j", o->jobs, "with --seeds: seeds run at a time (default 1; --threads then applies to each)");
   cmd->callback([o] { run(*o); });
 }
 

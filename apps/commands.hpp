@@ -14,5 +14,7 @@ void add_convergence_command(CLI::App& app);
 void add_triaxial_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_report_command(CLI::App& app);
+void add_ensemble_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
 
 }  // namespace flexmem::apps

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   flexmem::apps::add_triaxial_command(app);
   flexmem::apps::add_compare_command(app);
   flexmem::apps::add_report_command(app);
+  flexmem::apps::add_ensemble_command(app);
+  flexmem::apps::add_sweep_command(app);
 
   try {
     app.parse(argc, argv);

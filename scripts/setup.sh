@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libgmsh-dev gmsh libhdf5-dev
           catch2 libtomlplusplus-dev libcli11-dev voro++-dev python3-h5py python3-matplotlib python3-numpy
-          python3-dev pybind11-dev python3-pybind11 python3-pytest)
+          python3-dev pybind11-dev python3-pybind11 python3-pytest snakemake)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,69 @@
+#include "io/child_processes.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <map>
+
+#include "core/error.hpp"
+
+namespace flexmem::io {
+namespace {
+
+pid_t start(const ChildCommand& c) {
+  std::vector<char*> argv;
+  for (const std::string& a : c.argv) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const std::string log = c.log.string();
+  const pid_t pid = fork();
+  if (pid < 0) throw Error(std::string("cannot start ") + c.argv.front() + ": " + std::strerror(errno));
+  if (pid == 0) {  // the child: only async-signal-safe calls until exec
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+
+std::vector<int> run_child_processes(const std::vector<ChildCommand>& commands, int jobs,
+                                     const std::function<bool()>& stop,
+                                     const std::function<void(std::size_t, int)>& finished) {
+  if (jobs < 1) throw Error("jobs = " + std::to_string(jobs) + ": at least one process must run at a time");
+  for (const ChildCommand& c : commands)
+    if (c.argv.empty()) throw Error("run_child_processes: a command without an executable");
+  std::vector<int> codes(commands.size(), -1);
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  while (true) {
+    while (static_cast<int>(running.size()) < jobs && next < commands.size() && !(stop && stop())) {
+      running[start(commands[next])] = next;
+      ++next;
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;  // a signal (Ctrl-C reaches the children too): keep waiting for them
+      throw Error(std::string("waiting for the child processes: ") + std::strerror(errno));
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;
+    codes[it->second] = code;
+    if (finished) finished(it->second, code);
+    running.erase(it);
+  }
+  return codes;
+}
+
+}  // namespace flexmem::io

@@ -1,0 +1,25 @@
+#pragma once
+// Runs commands as child processes, at most N at a time, each writing its stdout and stderr to a
+// log file: the ensemble runs of `flexmem compare --seeds`, one flexmem process per seed.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace flexmem::io {
+
+struct ChildCommand {
+  std::vector<std::string> argv;  // argv[0]: the executable's path (no PATH search)
+  std::filesystem::path log;      // stdout + stderr, appended
+};
+
+// Starts the commands in order, at most `jobs` at once, and waits for all that started.
+// `stop` is asked before each start: once it returns true no further command starts (those
+// running are waited for). `finished(i, code)` is called as command i ends. Returns per
+// command its exit status, 128 + signal if killed, -1 if it never started. Throws
+// flexmem::Error if jobs < 1 or a process cannot be created.
+std::vector<int> run_child_processes(const std::vector<ChildCommand>& commands, int jobs,
+                                     const std::function<bool()>& stop,
+                                     const std::function<void(std::size_t, int)>& finished);
+
+}  // namespace flexmem::io

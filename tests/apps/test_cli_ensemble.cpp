@@ -1,0 +1,131 @@
+// `flexmem compare --seeds --jobs`: every seed and boundary in parallel processes, mean and
+// standard error per boundary, finished seeds reused, bad seed ranges and job counts refused.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/files.hpp"
+#include "tests/support/run_flexmem.hpp"
+#include "tests/support/tiny_case.hpp"
+
+using flexmem::testing::fresh_dir;
+using flexmem::testing::run_flexmem;
+using flexmem::testing::slurp;
+
+namespace {
+
+using Table = std::vector<std::map<std::string, std::string>>;
+
+Table read_csv(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::string> header;
+  Table rows;
+  auto cells = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream s(l);
+    for (std::string c; std::getline(s, c, ',');) out.push_back(c);
+    return out;
+  };
+  if (std::getline(in, line)) header = cells(line);
+  while (std::getline(in, line)) {
+    const auto c = cells(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < header.size() && k < c.size(); ++k) row[header[k]] = c[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// q of a run's history.csv at axial strain e, interpolated linearly between shear rows.
+double history_q_at(const std::filesystem::path& run, double e) {
+  double e0 = NAN, q0 = NAN;
+  for (auto& row : read_csv(run / "history.csv")) {
+    if (row["stage"] != "shear" && row["stage"] != "done") continue;
+    const double ea = std::stod(row["axial_strain"]), q = std::stod(row["q_Pa"]);
+    if (ea >= e) return std::isnan(e0) || ea == e0 ? q : q0 + (q - q0) * (e - e0) / (ea - e0);
+    e0 = ea;
+    q0 = q;
+  }
+  return q0;
+}
+
+std::filesystem::path write_tiny_case(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "tiny.toml";
+  flexmem::triaxial::TriaxialCase c = flexmem::testing::tiny_case("rigid");
+  c.test.final_axial_strain = 0.006;  // shorter than the tiny case's 1 %: the test needs a few rows only
+  c.output.snapshot_strains = {0.0, 0.006};
+  std::ofstream(file) << flexmem::triaxial::to_toml(c);
+  return file;
+}
+
+}  // namespace
+
+TEST_CASE("cli compare --seeds: two seeds in two processes, statistics from the runs, reused when run again", "[apps][ensemble]") {
+  const auto root = fresh_dir("cli-ensemble");
+  const auto file = write_tiny_case(root);
+  const auto out = root / "ensemble";
+  const std::string args = "compare " + file.string() + " --boundaries rigid,ball --seeds 1-2 "
+                           "--jobs 2 --threads 1 --no-plots -q --out " + out.string();
+  const auto r = run_flexmem(args);
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  for (const char* seed : {"seed-1", "seed-2"}) {
+    CHECK(slurp(out / seed / "case.toml").find(std::string("seed = ") + (seed[5] == '1' ? "1" : "2")) != std::string::npos);
+    for (const char* b : {"rigid", "ball"}) CHECK(std::filesystem::exists(out / seed / b / "history.csv"));
+  }
+  Table groups = read_csv(out / "ensemble.csv");
+  REQUIRE_FALSE(groups.empty());
+  // The mean at every grid strain is the average of the two seeds' own histories there (read back independently).
+  int checked = 0;
+  for (auto& row : groups) {
+    CHECK(row["runs"] == "2");
+    const double e = std::stod(row["axial_strain"]);
+    const std::string b = row["group"];
+    const double q1 = history_q_at(out / "seed-1" / b, e), q2 = history_q_at(out / "seed-2" / b, e);
+    CHECK(std::stod(row["q_mean_Pa"]) == Approx(0.5 * (q1 + q2)).epsilon(1e-6).margin(1e-3));
+    // Two runs: standard error = |q1 - q2| / 2.
+    CHECK(std::stod(row["q_se_Pa"]) == Approx(0.5 * std::abs(q1 - q2)).epsilon(1e-6).margin(1e-3));
+    ++checked;
+  }
+  CHECK(checked >= 4);
+  Table diffs = read_csv(out / "ensemble_differences.csv");
+  REQUIRE_FALSE(diffs.empty());
+  CHECK(diffs.front()["pair"] == "ball-rigid");
+
+  // Again: nothing runs (the checkpoints stay untouched), the statistics are the same.
+  const auto stamp = std::filesystem::last_write_time(out / "seed-1" / "ball" / "checkpoint.h5");
+  const std::string before = slurp(out / "ensemble.csv");
+  const auto again = run_flexmem(args.substr(0, args.find(" -q")) + " --out " + out.string());
+  INFO(again.output);
+  REQUIRE(again.code == 0);
+  CHECK(again.output.find("2 seeds finished before, 0 to run") != std::string::npos);
+  CHECK(std::filesystem::last_write_time(out / "seed-1" / "ball" / "checkpoint.h5") == stamp);
+  CHECK(slurp(out / "ensemble.csv") == before);
+
+  // Bad seed ranges and job counts: exit 1 naming the value; what finished stays as it was.
+  for (const auto& [bad, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--seeds 3-1", "--seeds 3-1: the range 3-1 runs backwards"},
+           {"--seeds 1-two", "'two' is not a seed"},
+           {"--seeds 1-2 --jobs 0", "--jobs 0:"},
+           {"--jobs 2", "--jobs 2 runs seeds in parallel: give --seeds"}}) {
+    const auto e = run_flexmem("compare " + file.string() + " --boundaries rigid,ball " + bad + " --no-plots -q --out " + out.string());
+    CHECK(e.code == 1);
+    CHECK(e.output.find(message) != std::string::npos);
+  }
+  // The same folder with another case is refused rather than overwritten.
+  const auto other = run_flexmem("compare " + file.string() + " --set test.final_axial_strain=0.008 --boundaries rigid,ball "
+                                 "--seeds 1-2 --no-plots -q --out " + out.string());
+  CHECK(other.code == 1);
+  CHECK(other.output.find("holds another case") != std::string::npos);
+  CHECK(std::filesystem::last_write_time(out / "seed-1" / "ball" / "checkpoint.h5") == stamp);
+  CHECK(slurp(out / "ensemble.csv") == before);
+  std::filesystem::remove_all(root);
+}
