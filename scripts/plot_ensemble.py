@@ -21,6 +21,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_triaxial import save  # noqa: E402  (a figure appears whole or not at all)
+
 QUANTITIES = [
     ("q", "_Pa", "deviator stress q (kPa)", 1e-3),
     ("volumetric_strain", "", "volumetric strain, Eq. 28 volume (%, compression +)", 100.0),
@@ -50,16 +53,6 @@ def band(a, x, mean, se, label):
         a.fill_between(x, mean - se, mean + se, color=line.get_color(), alpha=0.25, linewidth=0)
 
 
-def save(fig, out_dir, filename):
-    path = os.path.join(out_dir, filename)
-    tmp = os.path.join(out_dir, "." + filename + ".tmp.png")
-    fig.tight_layout()
-    fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    os.replace(tmp, path)  # a figure appears whole or not at all
-    return path
-
-
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -86,10 +79,11 @@ def main():
                      f"{label} ({int(c['runs'][0])} seeds)")
             a.axhline(0.0, color="k", lw=0.6)
             a.set_xlabel("axial strain (%)")
-            a.set_ylabel("difference of " + ylabel, fontsize=8)
+            a.set_title(ylabel, fontsize=8)
+            a.set_ylabel("difference")
             a.grid(alpha=0.3)
         axes.flat[0].legend(fontsize=8)
-        fig.suptitle("differences between groups, paired by seed: mean +- 1 standard error")
+        fig.suptitle("differences between groups, paired by seed: mean +- 1 standard error", y=0.995)
         written.append(save(fig, out_dir, "ensemble_differences.png"))
     for w in written:
         print(w)

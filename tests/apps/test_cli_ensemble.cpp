@@ -56,21 +56,11 @@ double history_q_at(const std::filesystem::path& run, double e) {
   return q0;
 }
 
-std::filesystem::path write_tiny_case(const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
-  const auto file = dir / "tiny.toml";
-  flexmem::triaxial::TriaxialCase c = flexmem::testing::tiny_case("rigid");
-  c.test.final_axial_strain = 0.006;  // shorter than the tiny case's 1 %: the test needs a few rows only
-  c.output.snapshot_strains = {0.0, 0.006};
-  std::ofstream(file) << flexmem::triaxial::to_toml(c);
-  return file;
-}
-
 }  // namespace
 
 TEST_CASE("cli compare --seeds: two seeds in two processes, statistics from the runs, reused when run again", "[apps][ensemble]") {
   const auto root = fresh_dir("cli-ensemble");
-  const auto file = write_tiny_case(root);
+  const auto file = flexmem::testing::write_tiny_case_file(root, "rigid", 0.006);  // a few rows are enough
   const auto out = root / "ensemble";
   const std::string args = "compare " + file.string() + " --boundaries rigid,ball --seeds 1-2 "
                            "--jobs 2 --threads 1 --no-plots -q --out " + out.string();

@@ -15,12 +15,7 @@ using flexmem::testing::run_flexmem;
 
 TEST_CASE("cli triaxial --reuse: nothing reruns for the same case, another case is refused", "[apps][reuse]") {
   const auto root = fresh_dir("cli-reuse");
-  std::filesystem::create_directories(root);
-  const auto file = root / "tiny.toml";
-  flexmem::triaxial::TriaxialCase c = flexmem::testing::tiny_case("rigid");
-  c.test.final_axial_strain = 0.004;  // shorter than the tiny case's 1 %: the test needs a few rows only
-  c.output.snapshot_strains = {0.0, 0.004};
-  std::ofstream(file) << flexmem::triaxial::to_toml(c);
+  const auto file = flexmem::testing::write_tiny_case_file(root, "rigid", 0.004);  // a few rows are enough
   const std::string run = "triaxial " + file.string() + " --quick --reuse --no-plots -q --out " +
                           (root / "run").string();
   const auto first = run_flexmem(run);

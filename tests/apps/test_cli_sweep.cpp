@@ -11,23 +11,12 @@
 #include "tests/support/run_flexmem.hpp"
 #include "tests/support/tiny_case.hpp"
 
-using flexmem::testing::CliResult;
+using flexmem::testing::run_shell;
 using flexmem::testing::fresh_dir;
 using flexmem::testing::run_flexmem;
 using flexmem::testing::slurp;
 
 namespace {
-
-CliResult run_shell(const std::string& command) {
-  CliResult result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) result.output += buffer;
-  const int status = pclose(pipe);
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
 
 int count_of(const std::string& text, const std::string& part) {
   int n = 0;
@@ -39,12 +28,7 @@ int count_of(const std::string& text, const std::string& part) {
 
 TEST_CASE("cli sweep: a 2 x 2 sweep runs through snakemake, and again reruns nothing", "[apps][sweep]") {
   const auto root = fresh_dir("cli-sweep");
-  std::filesystem::create_directories(root);
-  const auto file = root / "tiny.toml";
-  flexmem::triaxial::TriaxialCase c = flexmem::testing::tiny_case("rigid");
-  c.test.final_axial_strain = 0.006;  // shorter than the tiny case's 1 %: the test needs a few rows only
-  c.output.snapshot_strains = {0.0, 0.006};
-  std::ofstream(file) << flexmem::triaxial::to_toml(c);
+  const auto file = flexmem::testing::write_tiny_case_file(root, "rigid", 0.006);  // a few rows are enough
   const auto dir = root / "sweep";
   const auto w = run_flexmem("sweep " + file.string() + " --vary test.confining_stress=40e3,60e3 --seeds 1-2 --quick "
                              "--out " + dir.string());

@@ -1,5 +1,5 @@
 #pragma once
-// Runs the real `flexmem` binary with arguments, capturing exit code and combined output.
+// Runs the real `flexmem` binary (or any command line) with arguments, capturing exit code and combined output.
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -12,8 +12,9 @@ struct CliResult {
   std::string output;
 };
 
-inline CliResult run_flexmem(const std::string& arguments) {
-  const std::string command = std::string(FLEXMEM_BINARY) + " " + arguments + " 2>&1";
+// Any shell command line (e.g. snakemake in a workflow folder), stdout and stderr together.
+inline CliResult run_shell(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   CliResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
@@ -23,5 +24,7 @@ inline CliResult run_flexmem(const std::string& arguments) {
   result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
 }
+
+inline CliResult run_flexmem(const std::string& arguments) { return run_shell(std::string(FLEXMEM_BINARY) + " " + arguments); }
 
 }  // namespace flexmem::testing

@@ -2,6 +2,7 @@
 // The small triaxial case of the run tests (a few seconds in Release) and quiet run options.
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "triaxial/case.hpp"
@@ -33,6 +34,18 @@ inline triaxial::TriaxialCase tiny_case(const std::string& boundary) {
   c.output.checkpoint_interval = 0.0;
   c.output.progress_interval = 0.0;
   return c;
+}
+
+// The tiny case sheared to `final_axial_strain` only, as a case file DIR/tiny.toml (for the CLI tests).
+inline std::filesystem::path write_tiny_case_file(const std::filesystem::path& dir, const std::string& boundary,
+                                                  double final_axial_strain) {
+  triaxial::TriaxialCase c = tiny_case(boundary);
+  c.test.final_axial_strain = final_axial_strain;
+  c.output.snapshot_strains = {0.0, final_axial_strain};
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "tiny.toml";
+  std::ofstream(file) << triaxial::to_toml(c);
+  return file;
 }
 
 inline triaxial::TriaxialOptions quiet(const std::filesystem::path& dir, std::int64_t stop = -1) {
