@@ -40,7 +40,7 @@ std::vector<VerificationKey> make_keys() {
            [](const Case& c) { return c.cylinder.height; }),
       number("youngs", "Pa", "Young's modulus E", 0, big, [](Case& c, double v) { c.youngs = v; },
            [](const Case& c) { return c.youngs; }),
-      number("poisson", "-", "Poisson ratio (ball: <= 1/3, fem/shell: <= 0.5)", -1, 0.5, [](Case& c, double v) { c.poisson = v; },
+      number("poisson", "-", "Poisson ratio (ball: <= 1/3 without the area term, any value with it)", -1, 0.5, [](Case& c, double v) { c.poisson = v; },
            [](const Case& c) { return c.poisson; }),
       number("thickness", "m", "membrane thickness t", 0, 10, [](Case& c, double v) { c.thickness = v; },
            [](const Case& c) { return c.thickness; }),
