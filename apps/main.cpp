@@ -5,9 +5,11 @@
 #include <iostream>
 
 #include "apps/commands.hpp"
+#include "apps/wait_policy.hpp"
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
+  flexmem::apps::apply_wait_policy(argv);
   CLI::App app{
       "flexmem: DEM triaxial tests with a flexible membrane (bonded-ball, FEM or rigid wall),\n"
       "verification against analytical solutions and radius-ratio convergence studies."};

@@ -43,8 +43,8 @@ for rep in $(seq 1 "$REPEATS"); do
         esac
         log=$WORK/${c}_${w}_t${t}_r${rep}.log
         t0=$(date +%s.%N)
-        # passive OpenMP waits: on a shared (loaded) machine spinning threads stall each other
-        OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} OMP_NUM_THREADS=$t /usr/bin/time -f "MAXRSS_KB %M" "${cmd[@]}" > "$log" 2>&1 < /dev/null
+        # flexmem picks its own OpenMP wait policy (README: threads); an OMP_WAIT_POLICY set here wins
+        OMP_NUM_THREADS=$t /usr/bin/time -f "MAXRSS_KB %M" "${cmd[@]}" > "$log" 2>&1 < /dev/null
         t1=$(date +%s.%N)
         rss=$(awk '/^MAXRSS_KB/ {print $2}' "$log")
         [ "$t" -gt 1 ] && [ "$c" = lammps -o "$c" = liggghts ] && rss=$((rss * t))  # GNU time sees one rank

@@ -27,4 +27,17 @@ NeighbourList build_neighbour_list(std::span<const Eigen::Vector3d> position,
                                    std::span<const double> radius, double skin,
                                    const PairExclusions& exclusions, int threads);
 
+// Bodies in groups (DemSystem: one per material) with a symmetric interaction table: pairs
+// of groups that never interact are not searched, and each group gets a grid sized by its
+// own largest radius, so small bodies (membrane balls) are not searched on the grid of the
+// large ones (grains) among themselves. Same list as above, less the non-interacting pairs.
+struct SearchGroups {
+  std::span<const int> group;               // per body, in [0, count)
+  int count = 0;
+  std::span<const unsigned char> interacts;  // count x count, 1 = the pair may touch
+};
+NeighbourList build_neighbour_list(std::span<const Eigen::Vector3d> position,
+                                   std::span<const double> radius, double skin,
+                                   const PairExclusions& exclusions, int threads, const SearchGroups& groups);
+
 }  // namespace flexmem::dem

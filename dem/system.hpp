@@ -6,11 +6,13 @@
 //   1. v += dt/2 F/m, w += dt/2 T/I (free dofs), fixed dofs take their prescribed velocity;
 //      x += dt v; walls move (prescribed velocity or servo speed of the previous step)
 //   2. neighbour list rebuilt if some particle moved more than skin/2 since the last build
+//      (bodies searched by material: neighbour_grid.hpp; bonds are streamed, never searched)
 //   3. F, T = pair contacts, walls, gravity, external_force/torque, bonds, then the force
 //      contributors in their order (see add_force_contributor)
 //   4. local damping (kept in F, T); v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
-// Forces are reduced in a fixed order: the same case and thread count give bitwise
-// identical trajectories (systems under 2048 particles always run on one thread).
+// Forces are reduced in a fixed order: every particle sums its pair and bond forces in
+// ascending pair / bond order whatever the split of the work, so the same case gives bitwise
+// identical trajectories on any thread count (systems under 2048 particles run on one thread).
 // Throws flexmem::Error on a non-finite position (naming the particle and the step; the
 // state is left as computed) and on dt above the critical estimate.
 // Changing radius, mass, material, a wall normal/axis or adding particles through the
@@ -160,14 +162,16 @@ class DemSystem {
     double f[3], a[3];
   };
   template <bool Track>
-  void pair_rows(int block, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts, Sums& s,
-                 LinearContactBatch& batch);
+  void pair_rows(int block, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts,
+                 std::vector<Ghost>& own_late, Sums& s, LinearContactBatch& batch);
+  void mark_deferred(int threads);
   template <bool Track>
   void wall_contact(int i, int mat, const Vec3& nrm, double dist, const Vec3& vw, double dt, bool update,
                     Vec3& shear, double* f, double* t, WallLoad& load, Sums& s);
   template <bool Track> void particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s);
   template <bool Track> void finish_particle(int i, double dt, Sums& s);
   void bond_forces(double dt, bool update);
+  void build_bond_stream();
   template <bool Track> void first_half(int block, double dt, bool zero, double& dmax, int& bad);
   void accumulate(const std::vector<Sums>& sums);
 
@@ -205,7 +209,13 @@ class DemSystem {
   std::vector<std::uint32_t> wall_candidates_;  // walls within r + skin at the last build
   std::vector<double> plane_built_, cylinder_built_;  // plane offsets n.p and cylinder radii then
 
-  // bond scratch (parallel evaluation, serial scatter)
+  // bonds streamed (system_forces.cpp): constants per bond, bonds per particle, scratch
+  struct BondCoeffs {
+    double kn, ks, cn, cs, normal_strength, shear_strength;
+  };
+  std::vector<BondCoeffs> bond_coeffs_;
+  std::vector<int> bond_row_, bond_entry_;  // per particle: its bonds ascending, ~k where it is j
+  std::vector<int> bonded_;                 // particles with bonds
   std::vector<Vec3> bond_force_, bond_arm_;
   std::vector<double> bond_diss_;
   std::vector<unsigned char> bond_state_;
@@ -218,6 +228,9 @@ class DemSystem {
   std::vector<Sums> sums_;
   std::vector<LinearContactBatch> batch_;  // per thread scratch
   std::vector<std::vector<Ghost>> ghosts_;  // per thread
+  std::vector<std::vector<Ghost>> late_;    // per thread: contributions to deferred_ particles
+  std::vector<unsigned char> deferred_;     // per particle: receives ghosts (empty on one thread)
+  int deferred_threads_ = 0, deferred_builds_ = -1;
   std::vector<WallLoad> wall_partial_;
 
   double time_ = 0.0;

@@ -16,10 +16,11 @@ namespace flexmem::dem {
 
 // Pair contacts of one block of rows: touching pairs are collected into SoA batches,
 // evaluated by the vectorized law, then scattered in ascending pair order (a partner owned by
-// another thread, at or beyond owned_end, goes to `ghosts` instead).
+// another thread, at or beyond owned_end, goes to `ghosts` instead; a contribution to a particle
+// that also receives ghosts goes to `own_late`, so that it is summed after them, as one thread would).
 template <bool Track>
-void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts, Sums& s,
-                          LinearContactBatch& B) {
+void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts,
+                          std::vector<Ghost>& own_late, Sums& s, LinearContactBatch& B) {
   const int n = p_.size();
   const int i_end = std::min(n, (b + 1) * kBlock);
   const Vec3* __restrict x = p_.position.data();
@@ -33,6 +34,7 @@ void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vec
   const LinearContactCoeffs* __restrict coeffs = coeffs_.data();
   Vec3* __restrict shear = shear_.data();
   const int n_pairs = list_.pairs();
+  const unsigned char* __restrict deferred = deferred_.empty() ? nullptr : deferred_.data();
   auto flush = [&] {
     linear_contact_batch(B, dt, update, Track);
     for (int k = 0; k < B.size; ++k) {
@@ -43,16 +45,24 @@ void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vec
         s.friction += B.dfric[k];
       }
       const int i = B.i[k], j = B.j[k];
-      double* fi = f[i].data();
-      double* ti = t[i].data();
-      const double ri = r[i];
-      fi[0] += B.fx[k];
-      fi[1] += B.fy[k];
-      fi[2] += B.fz[k];
-      ti[0] -= ri * B.ax[k];
-      ti[1] -= ri * B.ay[k];
-      ti[2] -= ri * B.az[k];
-      if (j < owned_end) {
+      if (deferred && deferred[i]) {  // summed after the barrier, behind the earlier threads' ghosts
+        own_late.push_back({i, {-B.fx[k], -B.fy[k], -B.fz[k]}, {B.ax[k], B.ay[k], B.az[k]}});
+      } else {
+        double* fi = f[i].data();
+        double* ti = t[i].data();
+        const double ri = r[i];
+        fi[0] += B.fx[k];
+        fi[1] += B.fy[k];
+        fi[2] += B.fz[k];
+        ti[0] -= ri * B.ax[k];
+        ti[1] -= ri * B.ay[k];
+        ti[2] -= ri * B.az[k];
+      }
+      if (j >= owned_end) {  // j belongs to another thread: added after the barrier, in this order
+        ghosts.push_back({j, {B.fx[k], B.fy[k], B.fz[k]}, {B.ax[k], B.ay[k], B.az[k]}});
+      } else if (deferred && deferred[j]) {
+        own_late.push_back({j, {B.fx[k], B.fy[k], B.fz[k]}, {B.ax[k], B.ay[k], B.az[k]}});
+      } else {
         double* fj = f[j].data();
         double* tj = t[j].data();
         const double rj = r[j];
@@ -62,8 +72,6 @@ void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vec
         tj[0] -= rj * B.ax[k];
         tj[1] -= rj * B.ay[k];
         tj[2] -= rj * B.az[k];
-      } else {  // j belongs to another thread: added after the barrier, in this order
-        ghosts.push_back({j, {B.fx[k], B.fy[k], B.fz[k]}, {B.ax[k], B.ay[k], B.az[k]}});
       }
     }
     B.size = 0;
@@ -239,9 +247,13 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
   }
   // Each thread owns a contiguous range of blocks and scatters pair forces into its own
   // particles; a contribution to another thread's particle is kept as a ghost and added by
-  // the owner after the barrier, in thread then pair order. Deterministic for a given
-  // thread count (one thread: plain serial scatter).
+  // the owner after the barrier, in thread then pair order. A particle that receives ghosts
+  // (marked by mark_deferred) gets its own thread's contributions after them: every particle
+  // sums its pair forces in ascending pair order, as on one thread, so the result does not
+  // depend on the thread count, bitwise.
   if (static_cast<int>(ghosts_.size()) < nt) ghosts_.resize(nt);
+  if (static_cast<int>(late_.size()) < nt) late_.resize(nt);
+  mark_deferred(nt);
   auto owned = [&](int t, int& b0, int& b1) {
     b0 = static_cast<int>(static_cast<long long>(nb) * t / nt);
     b1 = static_cast<int>(static_cast<long long>(nb) * (t + 1) / nt);
@@ -253,19 +265,22 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
     owned(t, b0, b1);
     const int lo = std::min(n, b0 * kBlock), hi = std::min(n, b1 * kBlock);
     ghosts_[t].clear();
-    for (int b = b0; b < b1; ++b) pair_rows<Track>(b, dt, update, hi, ghosts_[t], sums_[b], batch_[t]);
+    late_[t].clear();
+    for (int b = b0; b < b1; ++b) pair_rows<Track>(b, dt, update, hi, ghosts_[t], late_[t], sums_[b], batch_[t]);
 #pragma omp barrier
-    for (int u = 0; u < t; ++u)
-      for (const Ghost& g : ghosts_[u]) {
-        if (g.j < lo || g.j >= hi) continue;
-        const double rj = p_.radius[g.j];
-        double* fj = p_.force[g.j].data();
-        double* tj = p_.torque[g.j].data();
-        for (int d = 0; d < 3; ++d) {
-          fj[d] -= g.f[d];
-          tj[d] -= rj * g.a[d];
-        }
+    auto add = [&](const Ghost& g) {
+      const double rj = p_.radius[g.j];
+      double* fj = p_.force[g.j].data();
+      double* tj = p_.torque[g.j].data();
+      for (int d = 0; d < 3; ++d) {
+        fj[d] -= g.f[d];
+        tj[d] -= rj * g.a[d];
       }
+    };
+    for (int u = 0; u < t; ++u)
+      for (const Ghost& g : ghosts_[u])
+        if (g.j >= lo && g.j < hi) add(g);
+    for (const Ghost& g : late_[t]) add(g);
     for (int b = b0; b < b1; ++b) {
       const int i_end = std::min(n, (b + 1) * kBlock);
       for (int i = b * kBlock; i < i_end; ++i) {
@@ -299,50 +314,144 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
   }
 }
 
+// Particles owned by one thread that are partners of rows owned by an earlier thread (they
+// receive ghosts), for the split of nt threads; none on one thread. Redone after each build.
+void DemSystem::mark_deferred(int nt) {
+  if (nt == deferred_threads_ && deferred_builds_ == builds_) return;
+  deferred_threads_ = nt;
+  deferred_builds_ = builds_;
+  deferred_.clear();
+  if (nt <= 1) return;
+  const int n = p_.size();
+  const int nb = block_count(n);
+  deferred_.assign(n, 0);
+  for (int t = 1; t < nt; ++t) {
+    const int lo = std::min(n, static_cast<int>(static_cast<long long>(nb) * t / nt) * kBlock);
+    const int hi = std::min(n, static_cast<int>(static_cast<long long>(nb) * (t + 1) / nt) * kBlock);
+    for (int q = 0; q < list_.row_start[lo]; ++q)
+      if (list_.partner[q] >= lo && list_.partner[q] < hi) deferred_[list_.partner[q]] = 1;
+  }
+}
+
+// Per bond, the constants of the force law (the dashpots need the masses, fixed while the
+// neighbour list lives) and per particle its bonds, ascending: built with the list.
+void DemSystem::build_bond_stream() {
+  const int nbnd = static_cast<int>(bonds_.size());
+  const int n = p_.size();
+  bond_coeffs_.resize(nbnd);
+  for (int k = 0; k < nbnd; ++k) {
+    const Bond& b = bonds_[k];
+    const BondParams& bp = bond_params_[b.params];
+    const double meff = effective_mass(p_.mass[b.i], p_.mass[b.j]);
+    bond_coeffs_[k] = {bp.normal_stiffness, bp.shear_stiffness,
+                       2.0 * bp.normal_damping_ratio * std::sqrt(meff * bp.normal_stiffness),
+                       2.0 * bp.shear_damping_ratio * std::sqrt(meff * bp.shear_stiffness),
+                       bp.normal_strength, bp.shear_strength};
+  }
+  bond_row_.assign(n + 1, 0);
+  for (const Bond& b : bonds_) {
+    ++bond_row_[b.i + 1];
+    ++bond_row_[b.j + 1];
+  }
+  for (int i = 0; i < n; ++i) bond_row_[i + 1] += bond_row_[i];
+  bond_entry_.resize(bond_row_[n]);
+  std::vector<int> fill(bond_row_.begin(), bond_row_.end() - 1);
+  for (int k = 0; k < nbnd; ++k) {  // ascending bond order in every row
+    bond_entry_[fill[bonds_[k].i]++] = k;
+    bond_entry_[fill[bonds_[k].j]++] = ~k;  // j side: the reaction
+  }
+  bonded_.clear();
+  for (int i = 0; i < n; ++i)
+    if (bond_row_[i + 1] > bond_row_[i]) bonded_.push_back(i);
+}
+
+// The fixed-topology bonds, streamed: each bond's force from its two particles (no search),
+// then every bonded particle gathers its bonds in bond order, as a serial scatter would.
 void DemSystem::bond_forces(double dt, bool update) {
   const int nbnd = static_cast<int>(bonds_.size());
   bond_force_.resize(nbnd);
   bond_arm_.resize(nbnd);
   bond_diss_.resize(nbnd);
   bond_state_.resize(nbnd);
-#pragma omp parallel for num_threads(working_threads()) schedule(static) if (nbnd > 4096)
-  for (int k = 0; k < nbnd; ++k) {
-    Bond& b = bonds_[k];
-    bond_state_[k] = 0;
-    if (b.broken) continue;
-    const BondParams& bp = bond_params_[b.params];
-    const Vec3 d = p_.position[b.i] - p_.position[b.j];
-    const double len = d.norm();
-    const double meff = effective_mass(p_.mass[b.i], p_.mass[b.j]);
-    const double cn = 2.0 * bp.normal_damping_ratio * std::sqrt(meff * bp.normal_stiffness);
-    const double cs = 2.0 * bp.shear_damping_ratio * std::sqrt(meff * bp.shear_stiffness);
-    const BondForce bf = bond_force(bp.normal_stiffness, bp.shear_stiffness, cn, cs, b.rest_length,
-                                    d / len, len, p_.velocity[b.i] - p_.velocity[b.j],
-                                    p_.radius[b.i] * p_.angular_velocity[b.i] +
-                                        p_.radius[b.j] * p_.angular_velocity[b.j],
-                                    dt, update, b.shear);
-    bond_force_[k] = bf.force;
-    bond_arm_[k] = bf.torque_arm;
-    bond_diss_[k] = bf.dissipated_viscous;
-    const bool breaks = bf.normal_force > bp.normal_strength || bf.shear_force > bp.shear_strength;
-    bond_state_[k] = breaks ? 2 : 1;
+  const bool track = config_.track_energy;
+  const int nt = nbnd > 4096 ? working_threads() : 1;
+  const int nbonded = static_cast<int>(bonded_.size());
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+#pragma omp for schedule(static)
+    for (int k = 0; k < nbnd; ++k) {
+      Bond& b = bonds_[k];
+      bond_state_[k] = 0;
+      if (b.broken) continue;
+      const BondCoeffs& c = bond_coeffs_[k];
+      const double* xi = p_.position[b.i].data();
+      const double* xj = p_.position[b.j].data();
+      const double* vi = p_.velocity[b.i].data();
+      const double* vj = p_.velocity[b.j].data();
+      const double* wi = p_.angular_velocity[b.i].data();
+      const double* wj = p_.angular_velocity[b.j].data();
+      const double ri = p_.radius[b.i], rj = p_.radius[b.j];
+      // The law of contact_bond.hpp written out on scalars, term for term (same rounding).
+      double n[3], dv[3], sp[3], vt[3], fs[3];
+      for (int d = 0; d < 3; ++d) n[d] = xi[d] - xj[d];
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (int d = 0; d < 3; ++d) {
+        n[d] /= len;
+        dv[d] = vi[d] - vj[d];
+        sp[d] = ri * wi[d] + rj * wj[d];
+      }
+      const double vn = dv[0] * n[0] + dv[1] * n[1] + dv[2] * n[2];
+      vt[0] = dv[0] - vn * n[0] - (sp[1] * n[2] - sp[2] * n[1]);
+      vt[1] = dv[1] - vn * n[1] - (sp[2] * n[0] - sp[0] * n[2]);
+      vt[2] = dv[2] - vn * n[2] - (sp[0] * n[1] - sp[1] * n[0]);
+      const double tension = c.kn * (len - b.rest_length) + c.cn * vn;
+      double* sh = b.shear.data();
+      if (update) {
+        for (int d = 0; d < 3; ++d) sh[d] += vt[d] * dt;
+        const double sn = sh[0] * n[0] + sh[1] * n[1] + sh[2] * n[2];
+        for (int d = 0; d < 3; ++d) sh[d] -= sn * n[d];
+      }
+      for (int d = 0; d < 3; ++d) fs[d] = -(c.ks * sh[d] + c.cs * vt[d]);
+      double* f = bond_force_[k].data();
+      double* arm = bond_arm_[k].data();
+      for (int d = 0; d < 3; ++d) f[d] = -tension * n[d] + fs[d];
+      arm[0] = n[1] * fs[2] - n[2] * fs[1];
+      arm[1] = n[2] * fs[0] - n[0] * fs[2];
+      arm[2] = n[0] * fs[1] - n[1] * fs[0];
+      if (track) bond_diss_[k] = (c.cn * vn * vn + c.cs * (vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2])) * dt;
+      bool breaks = tension > c.normal_strength;
+      if (c.shear_strength < std::numeric_limits<double>::infinity())
+        breaks = breaks || std::sqrt(fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]) > c.shear_strength;
+      bond_state_[k] = breaks ? 2 : 1;
+    }
+#pragma omp for schedule(static)
+    for (int m = 0; m < nbonded; ++m) {
+      const int i = bonded_[m];
+      double* f = p_.force[i].data();
+      double* t = p_.torque[i].data();
+      const double r = p_.radius[i];
+      for (int e = bond_row_[i]; e < bond_row_[i + 1]; ++e) {
+        const int code = bond_entry_[e];
+        const int k = code >= 0 ? code : ~code;
+        if (bond_state_[k] != 1) continue;  // broken before, or breaking now: carries nothing
+        const double* bf = bond_force_[k].data();
+        const double* ba = bond_arm_[k].data();
+        if (code >= 0) {
+          for (int d = 0; d < 3; ++d) f[d] += bf[d];
+        } else {
+          for (int d = 0; d < 3; ++d) f[d] -= bf[d];
+        }
+        for (int d = 0; d < 3; ++d) t[d] -= r * ba[d];
+      }
+    }
   }
   bool any_broken = false;
-  for (int k = 0; k < nbnd; ++k) {  // serial scatter in bond order: deterministic
-    if (bond_state_[k] == 0) continue;
-    Bond& b = bonds_[k];
-    if (bond_state_[k] == 2) {
-      if (update) {
-        b.broken = true;
-        any_broken = true;
-      }
-      continue;
+  for (int k = 0; k < nbnd; ++k) {  // in bond order: deterministic
+    if (bond_state_[k] == 2 && update) {
+      bonds_[k].broken = true;
+      any_broken = true;
     }
-    p_.force[b.i] += bond_force_[k];
-    p_.force[b.j] -= bond_force_[k];
-    p_.torque[b.i] -= p_.radius[b.i] * bond_arm_[k];
-    p_.torque[b.j] -= p_.radius[b.j] * bond_arm_[k];
-    if (config_.track_energy && update) acc_.dissipated_viscous += bond_diss_[k];
+    if (track && update && bond_state_[k] == 1) acc_.dissipated_viscous += bond_diss_[k];
   }
   if (any_broken) {
     rebuild_exclusions();

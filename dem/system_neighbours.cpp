@@ -43,18 +43,12 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
       skin_ = n > 0 ? 0.1 * s / n : 0.0;
     }
   }
-  NeighbourList fresh = build_neighbour_list(ref, p_.radius, skin_, exclusions_, working_threads());
-  if (std::find(table_set_.begin(), table_set_.end(), no_contact) != table_set_.end()) {
-    // Drop pairs of materials that never interact (rows stay sorted).
-    NeighbourList kept;
-    kept.row_start.assign(n + 1, 0);
-    for (int i = 0; i < n; ++i) {
-      for (int q = fresh.row_start[i]; q < fresh.row_start[i + 1]; ++q)
-        if (interacts(p_.material[i], p_.material[fresh.partner[q]])) kept.partner.push_back(fresh.partner[q]);
-      kept.row_start[i + 1] = kept.pairs();
-    }
-    fresh = std::move(kept);
-  }
+  // Bodies grouped by material: pairs of materials that never interact are not searched, and
+  // membrane balls meet each other on a grid of their own size (neighbour_grid.hpp).
+  std::vector<unsigned char> interacting(table_set_.size());
+  for (std::size_t k = 0; k < table_set_.size(); ++k) interacting[k] = table_set_[k] != no_contact;
+  const SearchGroups groups{p_.material, table_size_, interacting};
+  NeighbourList fresh = build_neighbour_list(ref, p_.radius, skin_, exclusions_, working_threads(), groups);
   // Carry shear history over: both lists have sorted rows.
   std::vector<Vec3> shear(fresh.pairs(), Vec3::Zero());
   if (list_.row_start.size() == static_cast<std::size_t>(n) + 1) {
@@ -115,6 +109,7 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
       if (c.radius - (rel - rel.dot(c.axis) * c.axis).norm() < reach) wall_candidates_[i] |= 1u << (P + k);
     }
   }
+  build_bond_stream();
   list_valid_ = true;
   ++builds_;
   dt_critical_ = estimate_critical_time_step();

@@ -1,4 +1,4 @@
-// Engine mechanics: neighbour list vs brute force, determinism across thread counts,
+// Engine mechanics: neighbour list vs brute force, determinism at any thread count,
 // in-memory checkpoint restart, radial fixity, prescribed velocity, density scaling, gravity.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -66,7 +66,7 @@ TEST_CASE("neighbour list holds exactly the pairs within r_i + r_j + skin", "[de
   CHECK(static_cast<int>(got.size()) == list.pairs());  // no duplicates
 }
 
-TEST_CASE("same case and thread count: bitwise identical, 1 and 2 threads agree to round-off", "[dem][determinism]") {
+TEST_CASE("same case, any thread count: bitwise identical", "[dem][determinism]") {
   // 3000 particles: above the serial threshold, so two threads really split the work.
   DemSystem a = make_box(2, 3000), b = make_box(2, 3000), c = make_box(1, 3000);
   for (int s = 0; s < 400; ++s) {
@@ -80,11 +80,11 @@ TEST_CASE("same case and thread count: bitwise identical, 1 and 2 threads agree 
   CHECK(same_bits(a.particles().angular_velocity, b.particles().angular_velocity));
   CHECK(a.energy().dissipated_friction == b.energy().dissipated_friction);
   CHECK(a.plane_wall_load(4).normal_force == b.plane_wall_load(4).normal_force);
-  // another thread count only reorders a few sums at the ownership boundary
-  double worst = 0.0;
-  for (int i = 0; i < a.particles().size(); ++i)
-    worst = std::max(worst, (a.particles().velocity[i] - c.particles().velocity[i]).norm());
-  CHECK(worst < 1e-9);  // m/s, speeds are ~0.05 m/s
+  // one thread sums every particle's forces in the same order as two
+  CHECK(same_bits(a.particles().position, c.particles().position));
+  CHECK(same_bits(a.particles().velocity, c.particles().velocity));
+  CHECK(same_bits(a.particles().angular_velocity, c.particles().angular_velocity));
+  CHECK(a.energy().dissipated_friction == c.energy().dissipated_friction);
 }
 
 TEST_CASE("small systems: thread count changes nothing, bitwise", "[dem][determinism]") {
