@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <omp.h>
+
 #include "core/error.hpp"
 
 namespace flexmem::coupling {
@@ -18,6 +20,8 @@ MembraneContacts::MembraneContacts(const meshes::SurfaceMesh& mesh, const Membra
     throw Error(msg.str());
   }
   if (!(params.surface_offset >= 0.0)) throw Error("membrane surface offset must be >= 0");
+  if (params.threads < 0)
+    throw Error("membrane contact threads = " + std::to_string(params.threads) + " is invalid: it must be >= 0 (0: OpenMP default)");
   // The bins serve the per-particle lists, which are built with one more skin of reach.
   reach_ = max_particle_radius + params.surface_offset + 2.0 * params.skin;
   rebuild_bins(mesh.nodes);
@@ -112,70 +116,86 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
   const auto& node_velocity = membrane.velocities();
   const auto& node_mass = membrane.masses();
   auto& reactions = membrane.external_force();
-  stats_.contacts = 0;
   particle_contacts_.assign(p.size(), 0);
   node_weight_.assign(nodes.size(), 0.0);
-  stats_.normal_force_sum = 0.0;
-  for (int i = 0; i < p.size(); ++i) {
-    if (near_[i].empty() && history_[i].empty()) continue;
-    scratch_ = near_[i];
-    const double touch = p.radius[i] + params_.surface_offset;
-    std::erase_if(scratch_, [&](int t) {
-      const double r = touch + bound_[t] + grow;
-      return (p.position[i] - centroid_[t]).squaredNorm() >= r * r;
-    });
-    if (scratch_.empty() && history_[i].empty()) continue;
-    const auto contacts = sphere_triangle_contacts(p.position[i], p.radius[i], params_.surface_offset, nodes,
-                                                   triangles_, topology_, scratch_);
-    std::vector<History>& next = next_history_;  // reused: no allocation per particle and step
-    next.clear();
-    for (const SphereTriangleContact& c : contacts) {
-      const auto& tri = triangles_[c.triangle];
-      Eigen::Vector3d surface_velocity = Eigen::Vector3d::Zero();
-      double surface_mass = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        surface_velocity += c.barycentric[k] * node_velocity[tri[k]];
-        surface_mass += c.barycentric[k] * node_mass[tri[k]];
-      }
-      // Inherit the nearest old spring within one radius, turned into the new tangent plane.
-      Eigen::Vector3d shear = Eigen::Vector3d::Zero();
-      double nearest = p.radius[i] * p.radius[i];
-      const History* inherited = nullptr;
-      for (const History& h : history_[i]) {
-        const double d2 = (h.point - c.point).squaredNorm();
-        if (d2 < nearest) {
-          nearest = d2;
-          inherited = &h;
+  const int n = p.size();
+  // Particles in parallel (each owns its force, torque and springs); the node reactions are
+  // kept per thread and added after, in particle order: the same bits on any thread count.
+  const int nt = n >= 256 ? (params_.threads > 0 ? params_.threads : std::max(1, omp_get_max_threads())) : 1;
+  if (static_cast<int>(work_.size()) < nt) work_.resize(nt);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    Work& w = work_[nt > 1 ? omp_get_thread_num() : 0];
+    w.reactions.clear();
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      if (near_[i].empty() && history_[i].empty()) continue;
+      std::vector<int>& candidates = w.candidates;
+      candidates = near_[i];
+      const double touch = p.radius[i] + params_.surface_offset;
+      std::erase_if(candidates, [&](int t) {
+        const double r = touch + bound_[t] + grow;
+        return (p.position[i] - centroid_[t]).squaredNorm() >= r * r;
+      });
+      if (candidates.empty() && history_[i].empty()) continue;
+      const auto contacts = sphere_triangle_contacts(p.position[i], p.radius[i], params_.surface_offset, nodes,
+                                                     triangles_, topology_, candidates);
+      std::vector<History>& next = w.next_history;  // reused: no allocation per particle and step
+      next.clear();
+      for (const SphereTriangleContact& c : contacts) {
+        const auto& tri = triangles_[c.triangle];
+        Eigen::Vector3d surface_velocity = Eigen::Vector3d::Zero();
+        double surface_mass = 0.0;
+        for (int k = 0; k < 3; ++k) {
+          surface_velocity += c.barycentric[k] * node_velocity[tri[k]];
+          surface_mass += c.barycentric[k] * node_mass[tri[k]];
         }
+        // Inherit the nearest old spring within one radius, turned into the new tangent plane.
+        Eigen::Vector3d shear = Eigen::Vector3d::Zero();
+        double nearest = p.radius[i] * p.radius[i];
+        const History* inherited = nullptr;
+        for (const History& h : history_[i]) {
+          const double d2 = (h.point - c.point).squaredNorm();
+          if (d2 < nearest) {
+            nearest = d2;
+            inherited = &h;
+          }
+        }
+        if (inherited) {
+          const Eigen::Vector3d tangential = inherited->shear - inherited->shear.dot(c.normal) * c.normal;
+          const double norm = tangential.norm();
+          if (norm > 0.0) shear = tangential * (inherited->shear.norm() / norm);
+        }
+        const double meff = surface_mass > 0.0 ? dem::effective_mass(p.mass[i], surface_mass) : p.mass[i];
+        const dem::LinearContactCoeffs coeffs{params_.law.normal_stiffness, params_.law.shear_stiffness,
+                                              params_.law.friction,
+                                              dem::normal_damping_coefficient(params_.law, meff),
+                                              dem::shear_damping_coefficient(params_.law, meff)};
+        const Eigen::Vector3d dv = p.velocity[i] - surface_velocity;
+        const Eigen::Vector3d spin = p.radius[i] * p.angular_velocity[i];
+        const dem::LinearContactForce f = dem::linear_contact(coeffs, c.normal, c.overlap, dv, spin, dt, true, shear);
+        const Eigen::Vector3d force(f.force[0], f.force[1], f.force[2]);
+        p.force[i] += force;
+        p.torque[i] -= p.radius[i] * Eigen::Vector3d(f.torque_arm[0], f.torque_arm[1], f.torque_arm[2]);
+        w.reactions.push_back({c.triangle, node_reactions(c.barycentric, force), c.barycentric, f.normal_force});
+        ++particle_contacts_[i];
+        next.push_back({c.point, shear});
       }
-      if (inherited) {
-        const Eigen::Vector3d tangential = inherited->shear - inherited->shear.dot(c.normal) * c.normal;
-        const double norm = tangential.norm();
-        if (norm > 0.0) shear = tangential * (inherited->shear.norm() / norm);
-      }
-      const double meff = surface_mass > 0.0 ? dem::effective_mass(p.mass[i], surface_mass) : p.mass[i];
-      const dem::LinearContactCoeffs coeffs{params_.law.normal_stiffness, params_.law.shear_stiffness,
-                                            params_.law.friction,
-                                            dem::normal_damping_coefficient(params_.law, meff),
-                                            dem::shear_damping_coefficient(params_.law, meff)};
-      const Eigen::Vector3d dv = p.velocity[i] - surface_velocity;
-      const Eigen::Vector3d spin = p.radius[i] * p.angular_velocity[i];
-      const dem::LinearContactForce f = dem::linear_contact(coeffs, c.normal, c.overlap, dv, spin, dt, true, shear);
-      const Eigen::Vector3d force(f.force[0], f.force[1], f.force[2]);
-      p.force[i] += force;
-      p.torque[i] -= p.radius[i] * Eigen::Vector3d(f.torque_arm[0], f.torque_arm[1], f.torque_arm[2]);
-      const auto node_forces = node_reactions(c.barycentric, force);
-      for (int k = 0; k < 3; ++k) {
-        reactions[tri[k]] += node_forces[k];
-        node_weight_[tri[k]] += c.barycentric[k] * c.barycentric[k];  // the spring seen by the node: w^2 k
-      }
-      ++particle_contacts_[i];
-      next.push_back({c.point, shear});
-      ++stats_.contacts;
-      stats_.normal_force_sum += f.normal_force;
+      history_[i].swap(next);
     }
-    history_[i].swap(next);
   }
+  stats_.contacts = 0;
+  stats_.normal_force_sum = 0.0;
+  for (int t = 0; t < nt; ++t)  // threads hold consecutive particle ranges: particle order
+    for (const Reaction& r : work_[t].reactions) {
+      const auto& tri = triangles_[r.triangle];
+      for (int k = 0; k < 3; ++k) {
+        reactions[tri[k]] += r.node_force[k];
+        node_weight_[tri[k]] += r.barycentric[k] * r.barycentric[k];  // the spring seen by the node: w^2 k
+      }
+      ++stats_.contacts;
+      stats_.normal_force_sum += r.normal_force;
+    }
   return stats_.contacts;
 }
 

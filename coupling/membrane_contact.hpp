@@ -20,6 +20,7 @@ struct MembraneContactParams {
   dem::LinearContactParams law;  // kn, kt, mu, damping (per contact)
   double surface_offset = 0.0;   // m, half the membrane thickness
   double skin = 0.0;             // m, > 0: particles plus nodes may move this far before the candidate lists are rebuilt
+  int threads = 0;               // OpenMP threads for the contacts; 0 = omp_get_max_threads()
 };
 
 // The evolving part (shear springs and the positions the bins were built at), for checkpoints.
@@ -70,7 +71,18 @@ class MembraneContacts {
     Eigen::Vector3d point, shear;
   };
   std::vector<std::vector<History>> history_;
-  std::vector<History> next_history_;  // scratch of apply()
+  struct Reaction {  // one contact's reactions on its triangle's nodes
+    int triangle;
+    std::array<Eigen::Vector3d, 3> node_force;
+    Eigen::Vector3d barycentric;
+    double normal_force;
+  };
+  struct Work {  // per thread scratch of apply()
+    std::vector<int> candidates;
+    std::vector<History> next_history;
+    std::vector<Reaction> reactions;
+  };
+  std::vector<Work> work_;
   Stats stats_;
   void update_near_lists(const dem::Particles& p, const std::vector<Eigen::Vector3d>& nodes);
   std::vector<std::vector<int>> near_;      // per particle: triangles it may touch (ascending)

@@ -1,6 +1,7 @@
 #include "fem/explicit_membrane.hpp"
 
 #include <Eigen/Geometry>
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,6 +18,7 @@ void validate(const ExplicitMembraneParams& p) {
   if (!std::isfinite(p.mass_scaling) || !(p.mass_scaling >= 1.0)) reject("FEM membrane", "mass_scaling", p.mass_scaling, "", "finite and >= 1");
   require_non_negative("FEM membrane", "damping_rate", p.damping_rate, "1/s");
   require_ratio("FEM membrane", "local_damping", p.local_damping);
+  if (p.threads < 0) reject("FEM membrane", "threads", p.threads, "", ">= 0 (0: OpenMP default)");
 }
 
 ExplicitMembrane::ExplicitMembrane(const meshes::SurfaceMesh& mesh, const ExplicitMembraneParams& params)
@@ -40,6 +42,22 @@ ExplicitMembrane::ExplicitMembrane(const meshes::SurfaceMesh& mesh, const Explic
     const double nodal = params.density * params.material.thickness * elements_.back().reference_area / 3.0;
     for (int v : t) m_[v] += params.mass_scaling * nodal;
   }
+  node_row_.assign(n + 1, 0);
+  for (const auto& t : triangles_)
+    for (int v : t) ++node_row_[v + 1];
+  for (std::size_t i = 0; i < n; ++i) node_row_[i + 1] += node_row_[i];
+  node_entry_.resize(node_row_[n]);
+  std::vector<int> fill(node_row_.begin(), node_row_.end() - 1);
+  for (std::size_t e = 0; e < triangles_.size(); ++e)
+    for (int k = 0; k < 3; ++k) node_entry_[fill[triangles_[e][k]]++] = static_cast<int>(3 * e + k);
+  element_force_.resize(triangles_.size());
+  element_energy_.resize(triangles_.size());
+}
+
+// Small meshes run serially: forking threads costs more than it saves (results are the same).
+int ExplicitMembrane::working_threads() const {
+  if (triangles_.size() < 2048) return 1;
+  return params_.threads > 0 ? params_.threads : std::max(1, omp_get_max_threads());
 }
 
 void ExplicitMembrane::prescribe_velocity(int node, const Eigen::Vector3d& velocity, const std::array<bool, 3>& axes) {
@@ -79,21 +97,32 @@ void ExplicitMembrane::begin_step(double dt) {
 }
 
 double ExplicitMembrane::compute_forces() {
-  for (auto& f : f_) f.setZero();
-  double energy = 0.0;
-  for (std::size_t e = 0; e < elements_.size(); ++e) {
-    const auto& t = triangles_[e];
-    const SvkResponse r = svk_response(elements_[e], elasticity_, params_.material.thickness, {x_[t[0]], x_[t[1]], x_[t[2]]});
-    for (int k = 0; k < 3; ++k) f_[t[k]] += r.force[k];
-    energy += r.energy;
-  }
+  const int ne = static_cast<int>(elements_.size());
+  const int n = static_cast<int>(x_.size());
   const double alpha = params_.local_damping;
-  for (std::size_t i = 0; i < f_.size(); ++i) {
-    f_[i] += external_[i];
-    if (alpha > 0.0)
-      for (int a = 0; a < 3; ++a)
-        if (v_[i][a] != 0.0) f_[i][a] -= std::copysign(alpha * std::abs(f_[i][a]), v_[i][a]);  // oppose the motion
+  const int nt = working_threads();
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+#pragma omp for schedule(static)
+    for (int e = 0; e < ne; ++e) {
+      const auto& t = triangles_[e];
+      const SvkResponse r = svk_response(elements_[e], elasticity_, params_.material.thickness, {x_[t[0]], x_[t[1]], x_[t[2]]});
+      element_force_[e] = r.force;
+      element_energy_[e] = r.energy;
+    }
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d f = Eigen::Vector3d::Zero();
+      for (int q = node_row_[i]; q < node_row_[i + 1]; ++q) f += element_force_[node_entry_[q] / 3][node_entry_[q] % 3];
+      f += external_[i];
+      if (alpha > 0.0)
+        for (int a = 0; a < 3; ++a)
+          if (v_[i][a] != 0.0) f[a] -= std::copysign(alpha * std::abs(f[a]), v_[i][a]);  // oppose the motion
+      f_[i] = f;
+    }
   }
+  double energy = 0.0;
+  for (int e = 0; e < ne; ++e) energy += element_energy_[e];  // element order
   return energy;
 }
 

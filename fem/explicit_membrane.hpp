@@ -25,6 +25,7 @@ struct ExplicitMembraneParams {
   // Cundall local damping in [0, 1): each force component is reduced by local_damping |F|
   // against the node's velocity, as for DEM balls (the bonded-ball membrane uses it too).
   double local_damping = 0.0;
+  int threads = 0;              // OpenMP threads for the element forces; 0 = omp_get_max_threads()
 };
 
 // Everything that evolves, for checkpoints: put it back and the run continues bitwise.
@@ -87,6 +88,12 @@ class ExplicitMembrane {
   std::vector<Eigen::Vector3d> x_, v_, f_, external_, prescribed_;
   std::vector<double> m_;
   std::vector<std::array<bool, 3>> is_prescribed_;
+  // Element forces are computed in parallel, then each node gathers its elements in element
+  // order, as a serial scatter would: the same bits on any thread count.
+  std::vector<int> node_row_, node_entry_;  // per node: 3 e + corner, ascending e
+  std::vector<std::array<Eigen::Vector3d, 3>> element_force_;
+  std::vector<double> element_energy_;
+  int working_threads() const;
 };
 
 }  // namespace flexmem::fem

@@ -24,6 +24,7 @@ fem::ExplicitMembraneParams membrane_params(const TriaxialCase& c, double mass_s
   params.density = mp.density;
   params.mass_scaling = mass_scaling;
   params.local_damping = mp.local_damping;  // as for the membrane balls: a like-for-like comparison
+  params.threads = static_cast<int>(c.run.threads);
   return params;
 }
 
@@ -34,6 +35,7 @@ coupling::MembraneContactParams contact_params(const TriaxialCase& c) {
                                       mp.contact_damping_ratio);
   p.surface_offset = 0.5 * mp.thickness;     // m
   p.skin = 0.25 * c.specimen.radius_min;     // m: lists rebuilt every few hundred steps at 0.05 m/s
+  p.threads = static_cast<int>(c.run.threads);
   return p;
 }
 
