@@ -88,6 +88,8 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.specimen.friction; });
   add("specimen.consolidation_friction", "-", closed(0, 10), "particle-particle friction during generation and consolidation (lower = denser specimen)",
       [](TriaxialCase& c) { return &c.specimen.consolidation_friction; });
+  add("specimen.preparation", "", {}, "\"loose\": generated and consolidated at specimen.friction (contractive, §6.3); \"dense\": at specimen.consolidation_friction",
+      [](TriaxialCase& c) { return &c.specimen.preparation; }, {"dense", "loose"});
   add("specimen.damping_ratio", "-", closed_open(0, 1), "critical damping ratio of particle-particle contacts (Table 2)",
       [](TriaxialCase& c) { return &c.specimen.damping_ratio; });
   add("specimen.local_damping", "-", closed_open(0, 1), "Cundall local damping of the specimen particles",
@@ -145,6 +147,10 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.membrane.contact_damping_ratio; });
   add("membrane.pressure_interval", "steps", closed(1, 1e6), "steps between recomputing the Eq. 27 pressure forces (follower load)",
       [](TriaxialCase& c) { return &c.membrane.pressure_interval; });
+  add("membrane.pressure_surface", "", {}, "where Eq. 27 acts: the contact surface (nodes moved by the ball radius or t/2 to the specimen side: effective sigma_3 = applied) or the nodes (ball centres: (1 + r/R) too high)",
+      [](TriaxialCase& c) { return &c.membrane.pressure_surface; }, {"contact", "nodes"});
+  add("membrane.placement", "", {}, "installation: handover = touching the outermost particle (no pre-load), free under pressure while the cylinder servo hands its load over; gap = fixed at R_wall + gap r (ball) / R_wall + t/2 (fem), cylinder removed",
+      [](TriaxialCase& c) { return &c.membrane.placement; }, {"handover", "gap"});
   // [settle]
   add("settle.unbalanced_force_ratio", "-", open_closed(0, 1), "a settle stage ends when the unbalanced force ratio is below this",
       [](TriaxialCase& c) { return &c.settle.unbalanced_force_ratio; });
@@ -153,6 +159,16 @@ std::vector<Parameter> make_table() {
   add("settle.min_steps", "steps", closed(0, 1e12), "at least this many steps per settle stage", [](TriaxialCase& c) { return &c.settle.min_steps; });
   add("settle.max_steps", "steps", closed(1, 1e12), "at most this many steps per settle stage (then a warning)",
       [](TriaxialCase& c) { return &c.settle.max_steps; });
+  add("settle.sigma3_tolerance", "-", open_closed(0, 1), "release stage: also wait until the measured sigma_3 is within this relative error of the applied",
+      [](TriaxialCase& c) { return &c.settle.sigma3_tolerance; });
+  add("settle.volume_rate", "-", open_closed(0, 1e6), "release stage: also wait until the rate of eps_v (Eq. 28 volume, over settle.rate_steps) is below this fraction of the shearing rate 2 v / H",
+      [](TriaxialCase& c) { return &c.settle.volume_rate; });
+  add("settle.rate_steps", "steps", closed(1, 1e12), "release stage: the volume rate is measured over this many steps (rounded up to history rows)",
+      [](TriaxialCase& c) { return &c.settle.rate_steps; });
+  add("settle.membrane_unbalanced_ratio", "-", open_closed(0, 1e3), "release stage: also wait until the mean net force on the free membrane nodes is below this fraction of their mean Eq. 27 force",
+      [](TriaxialCase& c) { return &c.settle.membrane_unbalanced_ratio; });
+  add("settle.rigid_stage", "", {}, "rigid wall: install and release stages at the shearing friction, ended by the same criteria, before shearing (false: shear at once)",
+      [](TriaxialCase& c) { return &c.settle.rigid_stage; });
   // [output]
   add("output.strain_interval", "-", open_closed(0, 0.5), "axial strain between history rows while shearing",
       [](TriaxialCase& c) { return &c.output.strain_interval; });
@@ -302,6 +318,11 @@ double membrane_ball_radius(const TriaxialCase& c) {
 bool uses_area_term(const TriaxialCase& c) {
   const dem::AreaTermMode mode = dem::parse_area_term_mode(c.membrane.area_term, "membrane.area_term");
   return dem::resolve_area_term(mode, c.membrane.poisson, true, "membrane.area_term");
+}
+
+// A loose specimen forms at the grains' own friction; a dense one is packed at a lower friction.
+double preparation_friction(const SpecimenParameters& s) {
+  return s.preparation == "loose" ? s.friction : s.consolidation_friction;
 }
 
 double membrane_radius(const TriaxialCase& c) {

@@ -42,7 +42,8 @@ struct SpecimenParameters {
   double normal_stiffness = 2e6;        // N/m (Table 2)
   double shear_stiffness = 1e6;         // N/m (Table 2)
   double friction = 0.26;               // - (Table 2)
-  double consolidation_friction = 0.1;  // -, during generation and consolidation (density)
+  double consolidation_friction = 0.1;  // -, during generation and consolidation of a dense specimen
+  std::string preparation = "dense";    // "dense": at consolidation_friction; "loose": at friction (§6.3)
   double damping_ratio = 0.5;           // - (Table 2)
   double local_damping = 0.0;           // -, Cundall alpha
 };
@@ -83,6 +84,8 @@ struct MembraneParameters {
   double contact_damping_ratio = 0.5;     // -
   std::int64_t pressure_interval = 10;    // steps between Eq. 27 updates (follower load)
   std::string area_term = "auto";         // auto | on | off (ball membrane, dem/area_term.hpp)
+  std::string pressure_surface = "contact";  // Eq. 27 on the contact surface or on the "nodes"
+  std::string placement = "handover";     // touching, taking over from the cylinder; or "gap" (R_wall + gap r, fixed)
 };
 
 struct SettleParameters {
@@ -90,6 +93,12 @@ struct SettleParameters {
   double stress_tolerance = 0.05;       // -, release: platen stresses vs sigma_3
   std::int64_t min_steps = 2000;
   std::int64_t max_steps = 40000;
+  // Release (and the rigid wall's equivalent stage) ends on convergence: these as well.
+  double sigma3_tolerance = 0.02;       // -, measured sigma_3 vs applied
+  double volume_rate = 0.02;            // -, |d eps_v / dt| over the shearing rate 2 v / H
+  std::int64_t rate_steps = 2000;       // steps over which the volume rate is measured
+  double membrane_unbalanced_ratio = 0.05;  // -, free membrane nodes: mean net force / mean Eq. 27 force
+  bool rigid_stage = true;              // the rigid wall goes through install and release too
 };
 
 struct OutputParameters {
@@ -178,6 +187,7 @@ double membrane_radius(const TriaxialCase& c);            // m, R = R_wall + gap
 // Whether the ball membrane gets the area term (membrane.area_term resolved for its regular hex
 // lattice); throws flexmem::Error for "off" with nu > 1/3 or a value other than auto/on/off.
 bool uses_area_term(const TriaxialCase& c);
+double preparation_friction(const SpecimenParameters& s); // -, friction of generation and consolidation
 
 // "file:line: " for a key read from a file, "--set key=value: " for an override, "" otherwise (for messages).
 std::string where(const TriaxialCase& c, const std::string& key);

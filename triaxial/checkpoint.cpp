@@ -48,17 +48,18 @@ class Reader {
   std::size_t columns_, at_ = 0;
 };
 
-// Format 4: the Voronoi reference volume in /driver (format 3 had none; format 2 kept ball and FEM
-// fields in /driver and /fem instead of the boundary's state in /boundary).
-constexpr const char* checkpoint_format = "flexmem triaxial checkpoint 4";
+// Format 5: the cross-section at the start of shearing in /driver (format 4 had none, format 3 no
+// Voronoi reference volume; format 2 kept ball and FEM fields in /driver and /fem instead of the
+// boundary's state in /boundary).
+constexpr const char* checkpoint_format = "flexmem triaxial checkpoint 5";
 
 void write_driver(io::H5File& f, const std::string& g, const TriaxialDriverState& d) {
   const TriaxialCell& c = d.cell;
-  Rows r(20);
+  Rows r(21);
   r << double(static_cast<int>(d.stage)) << double(d.stage_start) << d.dt << double(c.specimen) << double(c.mat_specimen)
     << double(c.mat_platen) << double(c.mat_cylinder) << double(c.mat_membrane) << double(c.bottom) << double(c.top)
     << double(c.cylinder) << d.growth_scale << d.H0 << d.V0 << d.V0_radial << d.next_output << double(d.next_snapshot)
-    << d.consolidated_porosity << d.consolidated_coordination << d.V0_voronoi;
+    << d.consolidated_porosity << d.consolidated_coordination << d.V0_voronoi << d.A0;
   r.write(f, g + "/scalars");
   f.write(g + "/final_radius", d.final_radius);
 }
@@ -66,7 +67,7 @@ void write_driver(io::H5File& f, const std::string& g, const TriaxialDriverState
 TriaxialDriverState read_driver(const io::H5File& f, const std::string& g) {
   TriaxialDriverState d;
   TriaxialCell& c = d.cell;
-  Reader r(f, g + "/scalars", 20);
+  Reader r(f, g + "/scalars", 21);
   d.stage = static_cast<TriaxialStage>(r.next_int());
   d.stage_start = static_cast<std::int64_t>(r.next());
   d.dt = r.next();
@@ -77,6 +78,7 @@ TriaxialDriverState read_driver(const io::H5File& f, const std::string& g) {
   d.consolidated_porosity = r.next();
   d.consolidated_coordination = r.next();
   d.V0_voronoi = r.next();
+  d.A0 = r.next();
   d.final_radius = f.read_doubles(g + "/final_radius");
   return d;
 }

@@ -73,6 +73,11 @@ class LateralBoundary {
   // Radical Voronoi cells of the specimen spheres between the platens, closed by this boundary.
   virtual VoronoiVolume voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                                       const CoreRegion& core) const = 0;
+  // Whether the install stage may end on this row (beside the unbalanced force): a membrane that
+  // takes over from the rigid cylinder waits until the cylinder carries nothing.
+  virtual bool installed(const HistoryRow&) const { return true; }
+  // Mean net force on the free membrane nodes over their mean Eq. 27 force; 0 without a membrane.
+  virtual double unbalanced_ratio() const { return 0.0; }
   // Kinetic energy of the boundary's own nodes beyond the DEM particles, J.
   virtual double kinetic_energy() const { return 0.0; }
   // Membrane node positions (snapshots, profile, barrelling); empty without a membrane.

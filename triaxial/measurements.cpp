@@ -48,6 +48,22 @@ VoronoiVolume TriaxialRun::voronoi_cells() {
   }
 }
 
+// The lab's area correction, the same for every boundary: A = A0 (1 - e_v) / (1 - e_a) = A0 (V / V0) (H0 / H)
+// while shearing (engineering strains from the start of shearing, V the boundary's Eq. 28 volume, A0 the
+// cell's cross-section then); before shearing the cell's cross-section pi R_cell^2 (the rigid cylinder's
+// current radius; a membrane keeps the radius the specimen was consolidated at). For the rigid wall both
+// are pi R^2; for a membrane the volume it sinks into the surface voids before shearing drops out.
+double TriaxialRun::lab_area(double volume, double height) const {
+  const bool sheared = st_.stage == TriaxialStage::shear || st_.stage == TriaxialStage::done;
+  if (sheared && st_.A0 > 0.0) return st_.A0 * (volume / st_.V0) * (st_.H0 / height);
+  return cell_area();
+}
+
+double TriaxialRun::cell_area() const {
+  const double r = triaxial::wall_radius(*sys_, st_.cell);
+  return M_PI * r * r;
+}
+
 HistoryRow TriaxialRun::measure() {
   HistoryRow r;
   r.stage = st_.stage;
@@ -77,13 +93,19 @@ HistoryRow TriaxialRun::measure() {
   r.wall_stress_bottom = bottom.stress;
   const int cyl = st_.cell.cylinder;
   r.wall_stress_lateral = sys_->cylinder_wall(cyl).enabled ? sys_->cylinder_wall_load(cyl).stress : nan;
-  // sigma_1 from the mean platen force over the mean cross-section V / H (the lab's area correction).
-  r.sigma1 = 0.5 * (top.normal_force + bottom.normal_force) / r.cross_section;
+  // sigma_1 on one basis for every boundary: the mean platen force over the lab's area (lab_area()).
+  // The mean section V / H beside it differs between boundaries by the membrane sunk into the surface voids.
+  const double axial = 0.5 * (top.normal_force + bottom.normal_force);
+  r.area_lab = lab_area(vol.divergence, h);
+  r.sigma1 = axial / r.area_lab;
+  r.sigma1_mean_section = axial / r.cross_section;
   r.sigma3_applied = case_.test.confining_stress;
   const ContactSets cs = contact_sets(sys_->contacts());
   r.sigma3_measured = boundary_->sigma3_measured(vol, h);
   r.q = triaxial::deviator_stress(r.sigma1, r.sigma3_applied);
+  r.q_measured = triaxial::deviator_stress(r.sigma1, r.sigma3_measured);
   r.p = triaxial::mean_stress(r.sigma1, r.sigma3_applied);
+  r.membrane_unbalanced_ratio = boundary_->unbalanced_ratio();
   const triaxial::CoordinationNumber z = triaxial::coordination_number(cs.pairs, n);
   r.coordination = z.mean;
   r.coordination_mechanical = z.mechanical;

@@ -140,7 +140,8 @@ const std::vector<std::string>& history_columns() {
       "unbalanced_ratio", "inertial_number", "barrelling",
       "top_force_N", "bottom_force_N", "kinetic_energy_J",
       "wall_stress_top_Pa", "wall_stress_bottom_Pa", "wall_stress_lateral_Pa",
-      "volume_voronoi_m3", "volumetric_strain_voronoi", "core_porosity_voronoi"};
+      "volume_voronoi_m3", "volumetric_strain_voronoi", "core_porosity_voronoi",
+      "area_lab_m2", "sigma1_mean_section_Pa", "q_measured_Pa", "membrane_unbalanced_ratio"};
   return columns;
 }
 
@@ -153,7 +154,8 @@ std::vector<double> HistoryRow::values() const {
           unbalanced_ratio, inertial_number, barrelling,
           top_force, bottom_force, kinetic_energy,
           wall_stress_top, wall_stress_bottom, wall_stress_lateral,
-          volume_voronoi, volumetric_strain_voronoi, core_porosity_voronoi};
+          volume_voronoi, volumetric_strain_voronoi, core_porosity_voronoi,
+          area_lab, sigma1_mean_section, q_measured, membrane_unbalanced_ratio};
 }
 
 namespace {
@@ -169,7 +171,8 @@ HistoryRow row_from_values(const std::vector<double>& v) {
                     &r.unbalanced_ratio, &r.inertial_number, &r.barrelling,
                     &r.top_force, &r.bottom_force, &r.kinetic_energy,
                     &r.wall_stress_top, &r.wall_stress_bottom, &r.wall_stress_lateral,
-                    &r.volume_voronoi, &r.volumetric_strain_voronoi, &r.core_porosity_voronoi})
+                    &r.volume_voronoi, &r.volumetric_strain_voronoi, &r.core_porosity_voronoi,
+                    &r.area_lab, &r.sigma1_mean_section, &r.q_measured, &r.membrane_unbalanced_ratio})
     *f = v[k++];
   return r;
 }

@@ -36,6 +36,9 @@ struct HistoryRow {
   double wall_stress_top = 0, wall_stress_bottom = 0, wall_stress_lateral = 0;  // Pa (servo stages)
   // Radical Voronoi cells (voronoi_volume.hpp): their total, its strain, the core region's porosity.
   double volume_voronoi = 0, volumetric_strain_voronoi = 0, core_porosity_voronoi = 0;  // m^3, -, -
+  // The measurement basis shared by every boundary: the lab area sigma1 uses, sigma1 over the mean
+  // section V / H beside it, q with the measured sigma3, and the membrane nodes' unbalanced force.
+  double area_lab = 0, sigma1_mean_section = 0, q_measured = 0, membrane_unbalanced_ratio = 0;  // m^2, Pa, Pa, -
 
   std::vector<double> values() const;  // in column order, stage as its number
 };

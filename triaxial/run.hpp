@@ -71,6 +71,11 @@ class TriaxialRun {
   // install: the boundary as installed, the specimen settles. release: the boundary released
   // (pressure on), the platens' servo brings sigma_1 to sigma_3, settle.
   bool settle();
+  struct SettleState {
+    bool converged = false;
+    std::string text;  // every criterion with its value and target, for the notes
+  };
+  SettleState settle_state(const HistoryRow& row, bool release) const;
 
   // ------------------------------------------------------------------ shear (shear_stage.cpp)
   void begin_shear();
@@ -84,6 +89,9 @@ class TriaxialRun {
   };
   ContactSets contact_sets(const std::vector<dem::ContactView>& contacts) const;  // specimen-specimen only
   HistoryRow measure();
+  // Area of sigma_1 (the lab's correction while shearing, the cell's before), m^2; see measurements.cpp.
+  double lab_area(double volume, double height) const;
+  double cell_area() const;  // pi R_cell^2, m^2
   // The specimen's radical Voronoi cells in the boundary, core = default_core_region of the case's
   // specimen radius; total and porosity NaN (and a note, once) where they cannot be made.
   VoronoiVolume voronoi_cells();

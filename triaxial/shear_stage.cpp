@@ -23,6 +23,7 @@ void TriaxialRun::begin_shear() {
   st_.V0 = vol.divergence;
   st_.V0_radial = vol.radial;
   st_.V0_voronoi = voronoi_cells().total;
+  st_.A0 = cell_area();
   st_.next_output = 0.0;
   st_.next_snapshot = 0;
 }

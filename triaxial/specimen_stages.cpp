@@ -27,7 +27,7 @@ void TriaxialRun::start_fresh() {
   cell.mat_specimen = sys_->add_material(grain);
   cell.mat_platen = sys_->add_material(dem::Material{});
   cell.mat_cylinder = sys_->add_material(dem::Material{});
-  set_specimen_friction(s.consolidation_friction);
+  set_specimen_friction(preparation_friction(s));
   sys_->set_contact(cell.mat_platen, cell.mat_specimen, wall_contact(case_.walls.platen_friction));
   sys_->set_contact(cell.mat_cylinder, cell.mat_specimen, wall_contact(case_.walls.cylinder_friction));
   cell.mat_membrane = add_membrane_material(*sys_, case_, cell);

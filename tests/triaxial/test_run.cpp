@@ -28,6 +28,12 @@ namespace {
 
 TriaxialRecord read_run(const std::filesystem::path& dir) { return read_record(H5File::open_read((dir / "triaxial.h5").string()), ""); }
 
+bool has_note(const TriaxialRecord& rec, const std::string& text) {
+  for (const auto& n : rec.notes)
+    if (n.find(text) != std::string::npos) return true;
+  return false;
+}
+
 const HistoryRow* first_shear_row(const TriaxialRecord& rec) {
   for (const HistoryRow& r : rec.history)
     if (r.stage == TriaxialStage::shear) return &r;
@@ -133,6 +139,14 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
     CHECK(r.core_porosity_voronoi < 0.7);
   }
   CHECK(first_shear_row(rec)->volumetric_strain_voronoi == 0.0);
+  // The rigid wall went through install and release at the shearing friction and starts shearing
+  // with the cylinder at sigma_3 (2 %); its lab area is the walled cross-section, V / H.
+  bool installed = false;
+  for (const HistoryRow& r : rec.history) installed = installed || r.stage == TriaxialStage::release;
+  CHECK(installed);
+  CHECK(first_shear_row(rec)->sigma3_measured == Approx(target).epsilon(0.02));
+  for (const HistoryRow& r : rec.history)
+    if (r.stage == TriaxialStage::shear) CHECK(r.area_lab * r.height == Approx(r.volume_divergence).epsilon(1e-9));
 }
 
 TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
@@ -144,12 +158,13 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
 
   const TriaxialRecord rec = read_run(whole);
   // Start of shearing: isotropic (release servo) and the membrane's contact forces balance the
-  // applied pressure (membrane in equilibrium; 25 %: the lateral area is the mean cylinder's).
+  // applied pressure within 2 %: Eq. 27 acts on the contact surface. On the ball centres it would
+  // push with p R / (R - r), 1 + r / (R - r) = 1.14 here (R ~ 12 mm, r = 1.5 mm): beyond the tolerance.
   const HistoryRow* start = first_shear_row(rec);
   REQUIRE(start != nullptr);
   CHECK(start->axial_strain == 0.0);
   CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
-  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
+  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.02));
   CHECK(start->volume_radial == Approx(start->volume_divergence).epsilon(1e-9));  // signed Eqs. 28, 29: one closed surface
   // Voronoi cells closed by the same contact surface tile the volume Eq. 28 integrates.
   CHECK(rec.history.back().volume_voronoi == Approx(rec.history.back().volume_divergence).epsilon(1e-9));
@@ -192,9 +207,10 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
   const HistoryRow* start = first_shear_row(rec);
   REQUIRE(start != nullptr);
   // Equilibrium at the start of shearing, as for the ball membrane: platens at sigma_3 and the
-  // contact reactions on the membrane balance the applied pressure.
+  // contact reactions on the membrane balance the applied pressure (2 %).
   CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
-  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
+  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.02));
+  CHECK(has_note(rec, "release converged"));
   // The contact surface starts at the wall radius: pi R_wall^2 H bounds the Eq. 28 volume from
   // above once the pressure has pushed the membrane onto the specimen.
   const double R = 0.5 * c.specimen.diameter;

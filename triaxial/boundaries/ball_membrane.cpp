@@ -18,16 +18,25 @@ Installation BallMembrane::install() {
   const TriaxialCase& c = ctx_.c;
   const MembraneParameters& mp = c.membrane;
   dem::DemSystem& d = ctx_.dem;
-  remove_cylinder_wall();
+  const bool touching = handover();
+  if (!touching) remove_cylinder_wall();
 
-  // Hex membrane at R_wall + gap r, its platen rings on the platens, extending beyond them.
+  // Hex membrane, its platen rings on the platens, extending beyond them: handover, the balls rest on
+  // the outermost particle (a ball at R clears a particle at rho with radius a when R >= rho + a + r;
+  // the mesh fixes r from R, so R is iterated); gap, at R_wall + gap r (§5.1), which presses the
+  // surface particles by (1 - gap) r.
   const double r_req = membrane_ball_radius(c);  // from the nominal geometry (case file)
+  const double outer = outermost_particle();
   meshes::CylinderSpec spec;
-  spec.radius = wall_radius(d, ctx_.cell) + mp.gap * r_req;
+  spec.radius = touching ? outer + r_req : wall_radius(d, ctx_.cell) + mp.gap * r_req;
   spec.height = top() - bottom();
   spec.ball_radius = r_req;
   spec.extension = mp.extension;
-  const meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
+  meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
+  for (int k = 0; touching && k < 8 && hex.radius < outer + hex.ball_radius; ++k) {
+    spec.radius = outer + hex.ball_radius * (1.0 + 1e-9);
+    hex = meshes::make_hex_cylinder(spec);
+  }
   membrane_radius_ = hex.radius;
   ball_radius_ = hex.ball_radius;
   triangles_ = hex.mesh.triangles;
@@ -93,7 +102,7 @@ Installation BallMembrane::install() {
   const double mass = m * scale, inertia = 0.4 * mass * hex.ball_radius * hex.ball_radius;
   for (const auto& x : hex.mesh.nodes) {
     const int id = state.particles.push_back(x + shift, Vec3::Zero(), Vec3::Zero(), hex.ball_radius, mass, inertia, ctx_.cell.mat_membrane);
-    state.particles.fixity[id] = dem::fix_all;  // fixed while the specimen settles (§5.1)
+    state.particles.fixity[id] = dem::fix_all;  // fixed while the specimen settles (§5.1), or until the handover starts
   }
   if (!state.neighbour_reference.empty())
     for (int k = 0; k < count_; ++k) state.neighbour_reference.push_back(state.particles.position[first_ + k]);
@@ -114,13 +123,15 @@ Installation BallMembrane::install() {
 
   find_bands(membrane_positions());
   if (mp.auto_density) scale *= raise_membrane_mass(dt_specimen);
+  if (touching) begin_handover();
   Installation in;
   in.settles = true;
   in.time_step_reason = "with membrane; specimen alone " + fmt("%.4g", dt_specimen) + " s";
   in.description = "membrane: " + std::to_string(hex.balls_per_ring) + " balls per ring x " +
                    std::to_string(hex.rows + 2 * hex.extension_rows) + " rows = " + std::to_string(count_) + " balls, r = " +
                    fmt("%.5g", hex.ball_radius) + " m, R = " + fmt("%.5g", hex.radius) + " m (R/r = " + fmt("%.2f", hex.ratio) +
-                   "), " + std::to_string(edges.size()) + " bonds, " +
+                   "), " + (touching ? "touching the outermost particle (" + fmt("%.5g", outer) + " m)" : "at R_wall + " + fmt("%.3g", mp.gap) + " r") +
+                   ", " + std::to_string(edges.size()) + " bonds, " +
                    (area ? "with the area term: Kn = " + fmt("%.5g", bond.normal_stiffness) + " N/m (boundary bonds half), Ks = 0, kA = " +
                                fmt("%.5g", area_terms_.front().area_stiffness) + " N/m on " + std::to_string(area_terms_.size()) + " triangles"
                          : "Kn = " + fmt("%.5g", bond.normal_stiffness) + " N/m, Ks = " + fmt("%.5g", bond.shear_stiffness) + " N/m (Eq. 25)") +

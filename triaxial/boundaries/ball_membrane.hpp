@@ -27,6 +27,7 @@ class BallMembrane final : public MembraneBoundary {
  private:
   int node_count() const override { return count_; }
   Eigen::Vector3d node(int k) const override { return ctx_.dem.particles().position[first_ + k]; }
+  Eigen::Vector3d node_force(int k) const override { return ctx_.dem.particles().force[first_ + k]; }
   void free_all_nodes() override;
   void clamp(int k, const Eigen::Vector3d& velocity) override;
   void apply_pressure(std::vector<Eigen::Vector3d> forces) override;

@@ -92,14 +92,27 @@ Installation FemMembrane::install() {
   const TriaxialCase& c = ctx_.c;
   const MembraneParameters& mp = c.membrane;
   dem::DemSystem& d = ctx_.dem;
-  remove_cylinder_wall();
+  const bool touching = handover();
+  if (!touching) remove_cylinder_wall();
+  // Handover: the flat triangles' contact surface (t / 2 inside) rests on the outermost particle; the
+  // triangles lie inside the node circle by up to the sagitta of their edges, so R is raised by it.
+  // gap: mid-surface at R_wall + t / 2 (the contact surface cuts into the particles by that sagitta).
   const double r_req = membrane_ball_radius(c);
   meshes::CylinderSpec spec;
-  spec.radius = wall_radius(d, ctx_.cell) + 0.5 * mp.thickness;
+  spec.radius = (touching ? outermost_particle() : wall_radius(d, ctx_.cell)) + 0.5 * mp.thickness;
   spec.height = top() - bottom();
   spec.ball_radius = r_req;
   spec.extension = mp.extension;
-  const meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
+  meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
+  if (touching) {
+    double inner = hex.radius;
+    for (const auto& e : meshes::unique_edges(hex.mesh)) {
+      const Vec3 mid = 0.5 * (hex.mesh.nodes[e.nodes[0]] + hex.mesh.nodes[e.nodes[1]]);
+      inner = std::min(inner, std::hypot(mid.x(), mid.y()));
+    }
+    spec.radius += hex.radius - inner;
+    hex = meshes::make_hex_cylinder(spec);
+  }
   meshes::SurfaceMesh mesh = hex.mesh;
   for (auto& x : mesh.nodes) x.z() += bottom();
   triangles_ = mesh.triangles;
@@ -110,6 +123,7 @@ Installation FemMembrane::install() {
   model_ = std::make_unique<Model>(d, mesh, membrane_params(c, mass_scale_), contact_params(c), c.specimen.radius_max);
   for (int k = 0; k < node_count(); ++k) model_->membrane.prescribe_velocity(k, Vec3::Zero());  // held
   find_bands(mesh.nodes);
+  if (touching) begin_handover();
   double mass = 0.0;
   for (double m : model_->membrane.masses()) mass += m;
   const double edge = 2.0 * hex.ball_radius;
@@ -126,7 +140,7 @@ Installation FemMembrane::install() {
                    std::to_string(hex.rows + 2 * hex.extension_rows) + " rows = " + std::to_string(node_count()) + " nodes, " +
                    std::to_string(mesh.triangles.size()) + " SVK triangles (edge " + fmt("%.5g", edge) + " m), mid-surface R = " +
                    fmt("%.5g", hex.radius) + " m (contact surface at " + fmt("%.5g", hex.radius - 0.5 * mp.thickness) +
-                   " m), mass scale " + fmt("%.4g", mass_scale_) + (mp.auto_density ? " (automatic)" : "") + ", membrane mass " +
+                   " m, " + (touching ? "touching the outermost particle" : "at R_wall") + "), mass scale " + fmt("%.4g", mass_scale_) + (mp.auto_density ? " (automatic)" : "") + ", membrane mass " +
                    fmt("%.4g", mass) + " kg, " + std::to_string(band_.size()) + " clamped band nodes";
   in.triangles = triangles_;
   in.ball_radius = hex.ball_radius;
@@ -163,6 +177,7 @@ void FemMembrane::check(std::int64_t step) {
 
 int FemMembrane::node_count() const { return static_cast<int>(model_->membrane.positions().size()); }
 Vec3 FemMembrane::node(int k) const { return model_->membrane.positions()[k]; }
+Vec3 FemMembrane::node_force(int k) const { return model_->membrane.force()[k]; }
 
 void FemMembrane::free_all_nodes() {
   for (int k = 0; k < node_count(); ++k) model_->membrane.release(k);

@@ -34,6 +34,8 @@ class FemMembrane final : public MembraneBoundary {
 
   int node_count() const override;
   Eigen::Vector3d node(int k) const override;
+  // After the nodes' local damping (the SVK loop applies it to the stored force).
+  Eigen::Vector3d node_force(int k) const override;
   void free_all_nodes() override;
   void clamp(int k, const Eigen::Vector3d& velocity) override;
   void apply_pressure(std::vector<Eigen::Vector3d> forces) override;

@@ -1,5 +1,6 @@
 #include "triaxial/boundaries/membrane_boundary.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "dem/membrane_pressure.hpp"
@@ -11,14 +12,26 @@ namespace flexmem::triaxial {
 using dem::Vec3;
 
 void MembraneBoundary::enter_stage(TriaxialStage s) {
-  if (s == TriaxialStage::release) release();
+  if (s == TriaxialStage::release) {
+    if (handover()) {  // the cylinder carries nothing now
+      dem::CylinderWall& cyl = ctx_.dem.cylinder_wall(ctx_.cell.cylinder);
+      cyl.servo.enabled = false;
+      cyl.radial_velocity = 0.0;
+      cyl.enabled = false;
+    }
+    release();
+  }
   // Shear: the bands take the platens' speed. No second mass raise here: a paper-size T1 whose
   // membrane mass was raised x2.8 at this point blew up twice while shearing (4-6 % strain).
   if (s == TriaxialStage::shear) follow_platens();
 }
 
 void MembraneBoundary::before_step(TriaxialStage s, std::int64_t stage_step) {
-  if (s == TriaxialStage::release) {
+  if (s == TriaxialStage::install && handover()) {
+    if (stage_step % triaxial_detail::update_interval == 0) capture_by_platens();  // as in release: no ball into the cap region
+    update_pressure(stage_step);
+    if (stage_step % ctx_.c.consolidation.check_interval == 0) hand_over_load();
+  } else if (s == TriaxialStage::release) {
     update_pressure(stage_step);
     if (stage_step % triaxial_detail::update_interval == 0) capture_by_platens();
     follow_platens();  // servo-driven platens
@@ -83,6 +96,31 @@ void MembraneBoundary::remove_cylinder_wall() {
   cyl.enabled = false;
 }
 
+double MembraneBoundary::outermost_particle() const {
+  const dem::Particles& p = ctx_.dem.particles();
+  double outer = 0.0;
+  for (int i = 0; i < ctx_.cell.specimen; ++i) outer = std::max(outer, std::hypot(p.position[i].x(), p.position[i].y()) + p.radius[i]);
+  return outer;
+}
+
+// The membrane goes free under pressure on the specimen the cylinder still holds at sigma_3.
+void MembraneBoundary::begin_handover() { release(); }
+
+// The cylinder's servo aims at what the membrane does not yet carry, so the specimen keeps sigma_3
+// while the membrane settles onto it and the cylinder backs off: no pre-load, no loss of contact.
+void MembraneBoundary::hand_over_load() {
+  const double target = ctx_.c.test.confining_stress;
+  const double carried = sigma3_measured(volumes(), top() - bottom());
+  dem::CylinderWall& cyl = ctx_.dem.cylinder_wall(ctx_.cell.cylinder);
+  cyl.servo.target_stress = std::max(0.0, target - carried);
+}
+
+bool MembraneBoundary::installed(const HistoryRow& row) const {
+  if (!handover()) return true;
+  const double target = ctx_.c.test.confining_stress, tol = ctx_.c.settle.sigma3_tolerance;
+  return row.wall_stress_lateral <= tol * target && std::abs(row.sigma3_measured - target) <= tol * target;
+}
+
 void MembraneBoundary::find_bands(const std::vector<Vec3>& nodes) {
   band_.clear();
   const double zb = bottom(), zt = top();
@@ -125,18 +163,47 @@ void MembraneBoundary::capture_by_platens() {
   }
 }
 
-// Platen stress over the specimen's mean cross-section V / H (the membrane bulges past R_wall).
+// The platen servo reads sigma_1 on the basis of the history (the cell's cross-section before shearing),
+// not V / H, which the membrane sunk into the surface voids makes smaller than the rigid wall's.
 void MembraneBoundary::update_platen_area() {
   dem::DemSystem& d = ctx_.dem;
-  const double area = volumes().divergence / (top() - bottom());
-  d.plane_wall(ctx_.cell.bottom).area = area;
-  d.plane_wall(ctx_.cell.top).area = area;
+  const double r = wall_radius(d, ctx_.cell);
+  d.plane_wall(ctx_.cell.bottom).area = M_PI * r * r;
+  d.plane_wall(ctx_.cell.top).area = M_PI * r * r;
 }
 
-// Eq. 27 follower load, recomputed from the current positions every pressure_interval steps.
+// Eq. 27 follower load, recomputed from the current positions every pressure_interval steps, on the
+// contact surface (nodes moved surface_offset() to the specimen side): its force balances the contact
+// forces on the specimen's lateral surface, so the effective sigma_3 is the applied one. On the node
+// surface (ball centres) it would be (1 + offset / R) too high.
 void MembraneBoundary::update_pressure(std::int64_t stage_step) {
   if (stage_step % ctx_.c.membrane.pressure_interval != 0) return;
-  apply_pressure(dem::membrane_pressure_forces(triangles_, membrane_positions(), ctx_.c.test.confining_stress));
+  apply_pressure(dem::membrane_pressure_forces(triangles_, pressure_surface(), ctx_.c.test.confining_stress));
+}
+
+std::vector<Vec3> MembraneBoundary::pressure_surface() const {
+  const std::vector<Vec3> nodes = membrane_positions();
+  if (ctx_.c.membrane.pressure_surface == "nodes") return nodes;
+  return offset_surface(triangles_, nodes, surface_offset());
+}
+
+// Free nodes only: the clamped bands are held by their platens.
+double MembraneBoundary::unbalanced_ratio() const {
+  const int n = node_count();
+  if (n == 0) return 0.0;
+  std::vector<char> clamped(n, 0);
+  for (int k : band_) clamped[k] = 1;
+  const std::vector<Vec3> pressure = dem::membrane_pressure_forces(triangles_, pressure_surface(), ctx_.c.test.confining_stress);
+  double net = 0.0, load = 0.0;
+  int free = 0;
+  for (int k = 0; k < n; ++k) {
+    if (clamped[k]) continue;
+    net += node_force(k).norm();
+    load += pressure[k].norm();
+    ++free;
+  }
+  if (free == 0 || load == 0.0) return 0.0;
+  return net / load;
 }
 
 }  // namespace flexmem::triaxial

@@ -21,6 +21,8 @@ class MembraneBoundary : public LateralBoundary {
   VoronoiVolume voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                               const CoreRegion& core) const override;
   double sigma3_measured(const BoundaryVolumes& volumes, double height) const override;
+  double unbalanced_ratio() const override;
+  bool installed(const HistoryRow& row) const override;
   BoundaryState save() const override;
   void restore(const BoundaryState& state) override;
 
@@ -30,6 +32,7 @@ class MembraneBoundary : public LateralBoundary {
   // ---- what the concrete membrane provides
   virtual int node_count() const = 0;
   virtual Eigen::Vector3d node(int k) const = 0;  // one node, without copying the membrane
+  virtual Eigen::Vector3d node_force(int k) const = 0;  // net force on node k at the last step, N
   virtual void free_all_nodes() = 0;
   // A clamped node: fixed radially, moving with its platen at `velocity`.
   virtual void clamp(int k, const Eigen::Vector3d& velocity) = 0;
@@ -45,8 +48,14 @@ class MembraneBoundary : public LateralBoundary {
   // ---- the shared procedure
   // The membrane replaces the rigid cylinder: the specimen starts at rest, the wall goes.
   void remove_cylinder_wall();
+  // membrane.placement = "handover": installed touching, free under pressure while the cylinder's
+  // servo hands its load over (install stage); the cylinder goes at release.
+  bool handover() const { return ctx_.c.membrane.placement == "handover"; }
+  void begin_handover();
   // Bands: nodes on or beyond the platen planes (the rings sit on them up to mesh rounding).
   void find_bands(const std::vector<Eigen::Vector3d>& nodes);
+  // Largest distance of a specimen particle's surface from the axis, m (where a touching membrane goes).
+  double outermost_particle() const;
   double bottom() const { return bottom_z(ctx_.dem, ctx_.cell); }
   double top() const { return top_z(ctx_.dem, ctx_.cell); }
 
@@ -60,6 +69,9 @@ class MembraneBoundary : public LateralBoundary {
   void capture_by_platens();
   void update_platen_area();
   void update_pressure(std::int64_t stage_step);
+  void hand_over_load();
+  // Where Eq. 27 acts: the contact surface (membrane.pressure_surface = "contact") or the nodes.
+  std::vector<Eigen::Vector3d> pressure_surface() const;
 };
 
 }  // namespace flexmem::triaxial

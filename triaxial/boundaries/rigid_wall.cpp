@@ -6,6 +6,14 @@
 
 namespace flexmem::triaxial {
 
+Installation RigidWall::install() {
+  Installation in;
+  in.settles = ctx_.c.settle.rigid_stage;
+  in.time_step_reason = "rigid wall, settling at the shearing friction";
+  in.description = "rigid wall: install and release stages at the shearing friction before shearing (settle.rigid_stage)";
+  return in;
+}
+
 // The cylinder servo never stopped; its contact height and the platen areas follow the platens.
 void RigidWall::enter_stage(TriaxialStage) { update_wall_geometry(ctx_.dem, ctx_.cell); }
 

@@ -10,7 +10,9 @@ class RigidWall final : public LateralBoundary {
  public:
   explicit RigidWall(const BoundaryContext& ctx) : ctx_(ctx) {}
 
-  Installation install() override { return {}; }  // nothing to install: shearing starts at once
+  // Nothing to install; with settle.rigid_stage the specimen goes through the install and release
+  // stages at the shearing friction (the cylinder servo on, then the platens' too) like a membrane's.
+  Installation install() override;
   void enter_stage(TriaxialStage) override;
   void before_step(TriaxialStage, std::int64_t stage_step) override;
   void before_row(TriaxialStage) override;
