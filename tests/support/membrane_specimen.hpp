@@ -33,7 +33,7 @@ inline MembraneSpecimen make_membrane_specimen(int threads, double bulge = 0.0, 
     c.gravity = {0, 0, -9.81};
     c.track_energy = true;
     return c;
-  }())};
+  }()), 0, 0, 0, 0, meshes::HexCylinder{}};
   DemSystem& d = s.sys;
   const double R = 0.012, H = 0.02, r_ball = 0.0004, r_lo = 0.8e-3, r_hi = 1.0e-3;
   s.mat_particle = d.add_material({2500.0, 1.0, 0.05});
