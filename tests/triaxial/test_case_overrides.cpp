@@ -77,6 +77,6 @@ TEST_CASE("case overrides: bad keys and values are errors naming the override", 
   e = error_of("", {"membrane.thickness="});
   CHECK(contains(e, "no value given for membrane.thickness"));
   // A file key that is wrong is still reported at its file line, not hidden by an unrelated override.
-  e = error_of("[membrane]\npoisson = 0.45\n", {"membrane.thickness=0.6e-3"});
+  e = error_of("[membrane]\npoisson = 0.7\n", {"membrane.thickness=0.6e-3"});  // outside (-1, 0.5)
   CHECK(contains(e, "case.toml:2:"));
 }
