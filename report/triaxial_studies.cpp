@@ -17,22 +17,6 @@ std::vector<TriaxialStudy> paper_triaxial_studies() {
   };
 }
 
-MeanError mean_and_error(const std::vector<double>& values) {
-  MeanError m;
-  m.n = values.size();
-  if (values.empty()) return {std::nan(""), std::nan(""), 0};
-  for (double v : values) m.mean += v;
-  m.mean /= static_cast<double>(m.n);
-  if (m.n < 2) {
-    m.standard_error = std::nan("");
-    return m;
-  }
-  double ss = 0.0;
-  for (double v : values) ss += (v - m.mean) * (v - m.mean);
-  m.standard_error = std::sqrt(ss / static_cast<double>(m.n - 1) / static_cast<double>(m.n));
-  return m;
-}
-
 MeanError EnsembleRuns::of(double triaxial::ShearMeasures::* measure) const {
   std::vector<double> values;
   for (const auto& r : runs) values.push_back(r.measures.*measure);

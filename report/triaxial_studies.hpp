@@ -11,6 +11,7 @@
 
 #include "report/report.hpp"
 #include "triaxial/compare.hpp"
+#include "triaxial/ensemble_statistics.hpp"
 
 namespace flexmem::report {
 
@@ -23,12 +24,8 @@ struct TriaxialStudy {
 // The studies of the paper: T1 and T2 (rigid, ball, fem) and the thickness series M1-M3 (ball).
 std::vector<TriaxialStudy> paper_triaxial_studies();
 
-// Mean and standard error (sample standard deviation / sqrt n; NaN for n < 2) of a measure.
-struct MeanError {
-  double mean = 0.0, standard_error = 0.0;
-  std::size_t n = 0;
-};
-MeanError mean_and_error(const std::vector<double>& values);
+using triaxial::MeanError;       // mean and standard error over the seeds
+using triaxial::mean_and_error;
 
 // One (case, boundary) ensemble: one BoundaryComparison per seed, seed order.
 struct EnsembleRuns {

@@ -32,20 +32,6 @@ double resample(const std::vector<HistoryRow>& rows, const EnsembleQuantity& q, 
   return (1.0 - t) * q.value(a) + t * q.value(b);
 }
 
-// Mean and standard error of the mean (sample standard deviation / sqrt n).
-void mean_and_error(const std::vector<double>& x, double& mean, double& se) {
-  const double n = static_cast<double>(x.size());
-  mean = 0.0;
-  for (double v : x) mean += v / n;
-  if (x.size() < 2) {
-    se = nan;
-    return;
-  }
-  double ss = 0.0;
-  for (double v : x) ss += (v - mean) * (v - mean);
-  se = std::sqrt(ss / (n - 1.0) / n);
-}
-
 std::string number(double v) {
   if (std::isnan(v)) return "nan";
   std::ostringstream s;
@@ -73,6 +59,22 @@ std::string rows_text(const std::vector<EnsembleCurve>& curves) {
 }
 
 }  // namespace
+
+MeanError mean_and_error(const std::vector<double>& values) {
+  MeanError r;
+  r.n = values.size();
+  const double n = static_cast<double>(r.n);
+  if (r.n == 0) return {nan, nan, 0};
+  for (double v : values) r.mean += v / n;
+  if (r.n < 2) {
+    r.standard_error = nan;
+    return r;
+  }
+  double ss = 0.0;
+  for (double v : values) ss += (v - r.mean) * (v - r.mean);
+  r.standard_error = std::sqrt(ss / (n - 1.0) / n);
+  return r;
+}
 
 const std::vector<EnsembleQuantity>& ensemble_quantities() {
   static const std::vector<EnsembleQuantity> q = {
@@ -127,7 +129,9 @@ EnsembleTables ensemble_statistics(const std::vector<EnsembleSeries>& series, do
         std::vector<double> x;
         for (const auto& run : runs) x.push_back(run[k][g]);
         double m = 0, se = 0;
-        mean_and_error(x, m, se);
+        const MeanError me = mean_and_error(x);
+        m = me.mean;
+        se = me.standard_error;
         p.mean.push_back(m);
         p.standard_error.push_back(se);
       }

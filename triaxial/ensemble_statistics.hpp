@@ -54,6 +54,13 @@ struct EnsembleTables {
 // without shear rows, a seed given twice in one group, or runs that share no strain range.
 EnsembleTables ensemble_statistics(const std::vector<EnsembleSeries>& series, double strain_interval);
 
+// Mean and standard error of the mean (sample standard deviation / sqrt n; NaN for n < 2).
+struct MeanError {
+  double mean = 0.0, standard_error = 0.0;
+  std::size_t n = 0;
+};
+MeanError mean_and_error(const std::vector<double>& values);
+
 std::string ensemble_csv(const EnsembleTables& t);              // group,axial_strain,runs,<q>_mean_Pa,<q>_se_Pa,...
 std::string ensemble_differences_csv(const EnsembleTables& t);  // pair,axial_strain,runs,<q>_diff_mean_Pa,...
 
