@@ -34,6 +34,7 @@ bool has_note(const TriaxialRecord& rec, const std::string& text) {
   return false;
 }
 
+const HistoryRow* first_shear_row(TriaxialRecord&&) = delete;  // the row would dangle: keep the record
 const HistoryRow* first_shear_row(const TriaxialRecord& rec) {
   for (const HistoryRow& r : rec.history)
     if (r.stage == TriaxialStage::shear) return &r;
@@ -189,7 +190,8 @@ TEST_CASE("triaxial run: ball membrane at nu = 0.49 (area term) carries the cell
   const auto whole = fresh_dir("triaxial-ball49-whole");
   const TriaxialSummary a = run_triaxial(c, quiet(whole));
   REQUIRE(a.finished);
-  const HistoryRow* start = first_shear_row(read_run(whole));
+  const TriaxialRecord rec = read_run(whole);
+  const HistoryRow* start = first_shear_row(rec);
   REQUIRE(start != nullptr);
   CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.25));
   // Interrupted 3000 steps before the end: the area terms come back from the checkpoint.
