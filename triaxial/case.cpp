@@ -289,7 +289,7 @@ std::string where(const TriaxialCase& c, const std::string& key) {
   const auto it = c.lines.find(key);
   if (c.source.empty()) return "";
   if (it == c.lines.end()) return c.source + ": ";
-  return c.source + ":" + std::to_string(it->second) + ": ";
+  return it->second.file + ":" + std::to_string(it->second.line) + ": ";
 }
 
 double mean_particle_volume(const SpecimenParameters& s) {
@@ -478,38 +478,95 @@ void apply_overrides(toml::table& root, const std::vector<CaseOverride>& overrid
 
 }  // namespace
 
-TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
-                                 const std::vector<CaseOverride>& overrides) {
-  toml::table root;
+namespace {
+
+std::string read_text(const std::filesystem::path& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read " + what + " '" + path.string() + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+toml::table parse_toml(const std::string& text, const std::string& source_name) {
   try {
-    root = toml::parse(toml_text, source_name);
+    return toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
     throw Error(source_name + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
                 ": TOML syntax error: " + std::string(e.description()));
   }
+}
+
+// The file's tables with its base files' keys underneath: `base` is read (recursively) and the
+// file's keys replace the base's key by key. Each node keeps the file and line it came from.
+toml::table with_base_files(toml::table root, const std::string& source_name, std::vector<std::string>& chain) {
+  toml::node* base = root.get("base");
+  if (!base) return root;
+  const int line = static_cast<int>(base->source().begin.line);
+  const std::optional<std::string> name = base->value<std::string>();
+  if (!name || name->empty())
+    throw Error(source_name + ":" + std::to_string(line) + ": base must be the name of a case file, e.g. base = \"T1.toml\"");
+  if (source_name.empty()) throw Error("base = \"" + *name + "\": a case given as text has no folder to find its base file in");
+  auto canonical = [](const std::filesystem::path& f) {
+    std::error_code ec;
+    const std::filesystem::path c = std::filesystem::weakly_canonical(f, ec);
+    return (ec ? f : c).string();
+  };
+  if (chain.empty()) chain.push_back(canonical(source_name));
+  const std::filesystem::path path = std::filesystem::path(source_name).parent_path() / *name;
+  const std::string key = canonical(path);
+  if (std::find(chain.begin(), chain.end(), key) != chain.end())
+    throw Error(source_name + ":" + std::to_string(line) + ": base = \"" + *name + "\" makes a cycle of base files (" + path.string() +
+                " is already being read)");
+  if (!std::filesystem::is_regular_file(path))
+    throw Error(source_name + ":" + std::to_string(line) + ": base file '" + path.string() + "' does not exist");
+  chain.push_back(key);
+  toml::table merged = with_base_files(parse_toml(read_text(path, "base file"), path.string()), path.string(), chain);
+  chain.pop_back();
+  root.erase("base");
+  for (auto& [section_key, section] : root) {
+    toml::table* own = section.as_table();
+    toml::table* under = merged[section_key].as_table();
+    if (!own || !under) {
+      merged.insert_or_assign(section_key, std::move(section));
+      continue;
+    }
+    for (auto& [key_name, node] : *own) under->insert_or_assign(key_name, std::move(node));
+  }
+  return merged;
+}
+
+}  // namespace
+
+TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
+                                 const std::vector<CaseOverride>& overrides) {
+  std::vector<std::string> chain;
+  toml::table root = with_base_files(parse_toml(toml_text, source_name), source_name, chain);
   TriaxialCase c = default_triaxial_case();
   c.source = source_name;
   apply_overrides(root, overrides, c);
   auto line_of = [](const toml::node& n) { return static_cast<int>(n.source().begin.line); };
+  // The file (this one or a base file) a node was read from.
+  auto file_of = [&](const toml::node& n) { return n.source().path ? *n.source().path : source_name; };
   for (const auto& [section_key, section] : root) {
     const std::string section_name(section_key.str());
     const toml::table* table = section.as_table();
     if (!table) {
-      throw Error(source_name + ":" + std::to_string(line_of(section)) + ": unknown key '" + section_name +
-                  "' at the top level; the case file has the sections " + known_sections());
+      throw Error(file_of(section) + ":" + std::to_string(line_of(section)) + ": unknown key '" + section_name +
+                  "' at the top level; the case file has the sections " + known_sections() + " and may start with base = \"FILE\"");
     }
     if (known_keys(section_name).empty()) {
-      throw Error(source_name + ":" + std::to_string(line_of(section)) + ": unknown section [" + section_name +
+      throw Error(file_of(section) + ":" + std::to_string(line_of(section)) + ": unknown section [" + section_name +
                   "]; known sections: " + known_sections());
     }
     for (const auto& [key, node] : *table) {
       const std::string full = section_name + "." + std::string(key.str());
       const Parameter* p = find_parameter(full);
       if (!p) {
-        throw Error(source_name + ":" + std::to_string(line_of(node)) + ": unknown key '" + full + "'; known keys in [" +
+        throw Error(file_of(node) + ":" + std::to_string(line_of(node)) + ": unknown key '" + full + "'; known keys in [" +
                     section_name + "]: " + known_keys(section_name));
       }
-      c.lines[full] = line_of(node);
+      c.lines[full] = {file_of(node), line_of(node)};
       assign(c, *p, node);
     }
   }
@@ -518,11 +575,7 @@ TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string
 }
 
 TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read case file '" + path.string() + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_triaxial_case(text.str(), path.string(), overrides);
+  return parse_triaxial_case(read_text(path, "case file"), path.string(), overrides);
 }
 
 std::string to_toml(const TriaxialCase& c) {

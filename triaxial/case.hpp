@@ -111,6 +111,12 @@ struct OutputParameters {
   double progress_interval = 5.0;       // s wall-clock, 0 = silent
 };
 
+// A place in a case file: the file (the case file or one of its base files) and the line.
+struct SourceLine {
+  std::string file;
+  int line = 0;
+};
+
 struct TriaxialCase {
   RunParameters run;
   TestParameters test;
@@ -121,10 +127,11 @@ struct TriaxialCase {
   SettleParameters settle;
   OutputParameters output;
 
-  // Where the values came from, for messages: file path ("" = built-in), key -> line, and the
-  // keys given as overrides (key -> the value text as given).
+  // Where the values came from, for messages: file path ("" = built-in), key -> the file (this
+  // one or a base file) and line that set it, and the keys given as overrides (key -> the value
+  // text as given).
   std::string source;
-  std::map<std::string, int> lines;
+  std::map<std::string, SourceLine> lines;
   std::map<std::string, std::string> overrides;
 };
 
@@ -161,7 +168,9 @@ const std::vector<Parameter>& triaxial_parameters();
 TriaxialCase default_triaxial_case();
 
 // Reads a case file over the defaults, applies the overrides to its keys (as if edited in the
-// file) and validates it. Throws flexmem::Error naming the file, line (or the --set), key, value
+// file) and validates it. A file may start with `base = "OTHER.toml"` (relative to the file's
+// folder): the base file's keys are read first and the file's own keys replace them, key by key;
+// a base may have a base (a cycle is an error). Throws flexmem::Error naming the file, line (or the --set), key, value
 // and allowed range for syntax errors, unknown keys, wrong types and values out of range or
 // inconsistent.
 TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides = {});

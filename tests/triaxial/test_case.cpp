@@ -135,6 +135,70 @@ TEST_CASE("triaxial case: paper cases follow Tables 1-3 and the paper errata", "
   }
 }
 
+TEST_CASE("triaxial case: a base file gives the keys a file does not set, errors name the file they are in", "[triaxial_case]") {
+  const auto dir = fresh_dir("case-base-files");
+  std::filesystem::create_directories(dir);
+  auto write = [&](const char* name, const std::string& text) { std::ofstream(dir / name) << text; };
+  write("base.toml", "[test]\nconfining_stress = 100000\n\n[membrane]\nthickness = 0.6e-3\npoisson = 0.3\n");
+  write("child.toml", "base = \"base.toml\"\n\n[membrane]\nthickness = 1.0e-3\n");
+  write("grandchild.toml", "base = \"child.toml\"\n[run]\nname = \"g\"\n");
+  const TriaxialCase g = read_triaxial_case(dir / "grandchild.toml");
+  CHECK(g.test.confining_stress == 100e3);   // from base.toml
+  CHECK(g.membrane.thickness == 1.0e-3);     // child.toml replaces base.toml's 0.6e-3
+  CHECK(g.membrane.poisson == 0.3);          // the rest of base.toml's [membrane] stays
+  CHECK(g.run.name == "g");
+  CHECK(g.specimen.diameter == default_triaxial_case().specimen.diameter);  // set nowhere: the default
+  CHECK(g.lines.at("test.confining_stress").file == (dir / "base.toml").string());
+  CHECK(g.lines.at("test.confining_stress").line == 2);
+  // A bad value in the base is reported at the base file's line, also when read through the child.
+  write("bad_base.toml", "[specimen]\n\nfriction = -1\n");
+  write("bad_child.toml", "base = \"bad_base.toml\"\n");
+  std::string e;
+  try {
+    read_triaxial_case(dir / "bad_child.toml");
+  } catch (const flexmem::Error& x) {
+    e = x.what();
+  }
+  CHECK_THAT(e, Catch::Contains("bad_base.toml:3:") && Catch::Contains("specimen.friction = -1"));
+  // A missing base, a base that is not a string and a cycle are errors naming the file.
+  auto error_reading = [&](const char* name) {
+    try {
+      read_triaxial_case(dir / name);
+    } catch (const flexmem::Error& x) {
+      return std::string(x.what());
+    }
+    return std::string();
+  };
+  write("missing.toml", "base = \"nowhere.toml\"\n");
+  CHECK_THAT(error_reading("missing.toml"), Catch::Contains("missing.toml:1:") && Catch::Contains("nowhere.toml") &&
+                                                Catch::Contains("does not exist"));
+  write("number.toml", "base = 3\n");
+  CHECK_THAT(error_reading("number.toml"), Catch::Contains("number.toml:1:") && Catch::Contains("base must be"));
+  write("a.toml", "base = \"b.toml\"\n");
+  write("b.toml", "base = \"a.toml\"\n");
+  CHECK_THAT(error_reading("a.toml"), Catch::Contains("cycle"));
+  write("self.toml", "base = \"self.toml\"\n");
+  CHECK_THAT(error_reading("self.toml"), Catch::Contains("cycle"));
+  // A --set goes over the base and the file alike.
+  const TriaxialCase s = read_triaxial_case(dir / "grandchild.toml", {{"membrane.poisson", "0.25"}});
+  CHECK(s.membrane.poisson == 0.25);
+}
+
+TEST_CASE("triaxial case: the paper cases are one base file per test with the boundary as the only change", "[triaxial_case]") {
+  const std::string dir = FLEXMEM_SOURCE_DIR "/cases/";
+  for (const char* t : {"T1", "T2", "T3"}) {
+    const TriaxialCase base = read_triaxial_case(dir + t + ".toml");
+    for (const char* b : {"ball", "fem", "rigid"}) {
+      TriaxialCase c = read_triaxial_case(dir + t + "-" + b + ".toml");
+      CHECK(c.test.boundary == b);
+      CHECK(c.run.name == std::string(t) + "-" + b);
+      c.test.boundary = base.test.boundary;
+      c.run.name = base.run.name;
+      CHECK(to_toml(c) == to_toml(base));  // nothing else differs from the test's base file
+    }
+  }
+}
+
 TEST_CASE("triaxial case: quick variant keeps porosity, radii and membrane balls", "[triaxial_case]") {
   const TriaxialCase c = read_triaxial_case(FLEXMEM_SOURCE_DIR "/cases/T1-ball.toml");
   const TriaxialCase q = quick_variant(c);
