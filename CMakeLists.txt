@@ -13,6 +13,7 @@ option(FLEXMEM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 option(FLEXMEM_TESTS "Build the Catch2 test suite" ON)
 option(FLEXMEM_PYTHON "Build the Python module flexmem (pybind11, python/)" ON)
 
+include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 if(FLEXMEM_PYTHON)
   # The Python module links the layer libraries into a shared object. Without interposition the

@@ -6,5 +6,7 @@ file(GLOB FLEXMEM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 pybind11_add_module(flexmem_python MODULE NO_EXTRAS ${FLEXMEM_PYTHON_SOURCES})
 set_target_properties(flexmem_python PROPERTIES OUTPUT_NAME flexmem LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(flexmem_python PRIVATE flexmem_triaxial flexmem_verification)
-target_compile_definitions(flexmem_python PRIVATE FLEXMEM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(flexmem_python PRIVATE FLEXMEM_VERSION="${PROJECT_VERSION}"
+                           FLEXMEM_BUILD_EXECUTABLE="$<TARGET_FILE:flexmem>"
+                           FLEXMEM_INSTALLED_EXECUTABLE="${CMAKE_INSTALL_FULL_BINDIR}/flexmem")
 install(TARGETS flexmem_python LIBRARY DESTINATION ${FLEXMEM_PYTHON_INSTALL_DIR})

@@ -13,6 +13,7 @@ void bind_case(py::module_& m);          // case_binding.cpp: Case, its keys, ca
 void bind_runs(py::module_& m);          // run_binding.cpp: run_triaxial, resume_triaxial, compare
 void bind_run_folder(py::module_& m);    // run_folder.cpp: read_run
 void bind_verification(py::module_& m);  // verification_binding.cpp: verify, convergence
+void bind_studies(py::module_& m);       // study_binding.cpp: compare_ensemble, sweep, stiffness
 
 // Runs `work` with the GIL released and SIGINT/SIGTERM caught (triaxial/stop_signal.hpp): a run
 // stopped by Ctrl-C has written its checkpoint and returns; then KeyboardInterrupt is raised with

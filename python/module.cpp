@@ -12,4 +12,5 @@ PYBIND11_MODULE(flexmem, m) {
   flexmem::python::bind_runs(m);
   flexmem::python::bind_run_folder(m);
   flexmem::python::bind_verification(m);
+  flexmem::python::bind_studies(m);
 }
