@@ -20,9 +20,12 @@ void add_report_command(CLI::App& app) {
                                        "--quick, else 1,2,3,4)")
       ->delimiter(',');
   cmd->add_option("--threads", o->threads, "OpenMP threads per triaxial run (0 = all)")->capture_default_str();
+  cmd->add_option("--jobs,-j", o->jobs, "triaxial runs at a time, one process per case and seed (as compare --seeds --jobs)")
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", o->quiet, "no progress lines from the triaxial runs");
   cmd->add_option("--out,-o", o->out_dir, "output folder (index.html and one folder per section)")->capture_default_str();
   cmd->callback([o] {
+    o->executable = std::filesystem::read_symlink("/proc/self/exe");
     const auto index = report::run_report(*o, [](const std::string& line) {
       std::printf("report: %s\n", line.c_str());
       std::fflush(stdout);

@@ -1,6 +1,9 @@
 // The paper's claims about flexible against rigid boundaries, each with the ensemble numbers
 // behind it and a verdict: holds / does not hold when the difference is clear of twice its
-// standard error, open otherwise (always open with one seed: no standard error exists).
+// standard error, open otherwise (always open with one seed: no standard error exists). The
+// numbers are the triaxial section's: the same runs read back (report/triaxial_studies.hpp), the
+// same mean_and_error; differences between boundaries or cases are paired by seed, as in the
+// section's difference figures.
 #include <cmath>
 
 #include "report/html.hpp"
@@ -17,11 +20,6 @@ struct Verdict {
   std::string word, css;
 };
 const Verdict holds{"holds", "verdict-holds"}, fails{"does not hold", "verdict-fails"}, open{"open", "verdict-open"};
-
-// Difference of two ensemble means with the standard error of the difference.
-MeanError difference(const MeanError& a, const MeanError& b) {
-  return {a.mean - b.mean, std::hypot(a.standard_error, b.standard_error), std::min(a.n, b.n)};
-}
 
 // Does |d| stay below `limit` (holds), above it (fails), or straddle it within 2 SE (open)?
 Verdict below(const MeanError& d, double limit) {
@@ -54,10 +52,10 @@ struct Claim {
 
 std::string claims_section(const SectionContext& c) {
   std::vector<Claim> claims;
-  const std::vector<TriaxialStudy> studies = paper_triaxial_studies();
-  for (const TriaxialStudy& s : studies) {
+  const std::vector<StudyResult> results = run_studies(paper_triaxial_studies(), c);  // read back: the triaxial section ran them
+  for (const StudyResult& r : results) {
+    const TriaxialStudy& s = r.study;
     if (s.name == "thickness") continue;
-    const StudyResult r = run_study(s, c);  // read back: the triaxial section ran it
     const std::string cs = std::filesystem::path(s.case_files.front()).stem().string();
     const EnsembleRuns* rigid = r.find(cs, "rigid");
     const EnsembleRuns* ball = r.find(cs, "ball");
@@ -65,23 +63,25 @@ std::string claims_section(const SectionContext& c) {
     if (!rigid || !ball || !fem) continue;
     // Fig. 6: "limited influence on the stress-strain behaviour": taken as peak q within 10 %.
     const MeanError qb = ball->of(&M::peak_q), qr = rigid->of(&M::peak_q), qf = fem->of(&M::peak_q);
-    const MeanError dq = difference(qr, qb);
-    const MeanError rel{dq.mean / qb.mean, dq.standard_error / qb.mean, dq.n};
+    const MeanError rel = paired(*rigid, *ball, [](const M& a, const M& b) { return (a.peak_q - b.peak_q) / b.peak_q; });
     claims.push_back({"Fig. 6 (" + s.name + ")", "The boundary has a limited effect on q (taken as: rigid peak q within 10 % of the ball membrane's)",
                       "peak q rigid " + pm(qr, 1e-3, "%.2f") + " kPa, ball " + pm(qb, 1e-3, "%.2f") + ", FEM " +
-                          pm(qf, 1e-3, "%.2f") + "; rigid - ball = " + pm(rel, 100, "%+.1f") + " %",
+                          pm(qf, 1e-3, "%.2f") + "; (rigid - ball) / ball, paired by seed = " + pm(rel, 100, "%+.1f") + " %",
                       below(rel, 0.10)});
     // Fig. 7: flexible boundary volumetric strain about twice the rigid one (both contractive).
     const MeanError vb = ball->of(&M::final_volumetric_strain), vr = rigid->of(&M::final_volumetric_strain);
+    const MeanError ratio = paired(*ball, *rigid, [](const M& a, const M& b) {
+      return a.final_volumetric_strain / b.final_volumetric_strain;
+    });
     Verdict v7 = open;
-    if (vb.n >= 2 && !std::isnan(vb.standard_error) && !std::isnan(vr.standard_error)) {
-      const double ratio = vb.mean / vr.mean;
-      const double ratio_error = std::abs(ratio) * std::hypot(vb.standard_error / vb.mean, vr.standard_error / vr.mean);
-      const double off = std::abs(ratio - 2.0);  // the claim: 1.5 <= ratio <= 2.5
-      v7 = off + 2 * ratio_error < 0.5 ? holds : off - 2 * ratio_error > 0.5 ? fails : open;
+    if (ratio.n >= 2 && std::isfinite(ratio.standard_error) && vr.mean > 0 && vb.mean > 0) {
+      const double off = std::abs(ratio.mean - 2.0);  // the claim: 1.5 <= ratio <= 2.5
+      v7 = off + 2 * ratio.standard_error < 0.5 ? holds : off - 2 * ratio.standard_error > 0.5 ? fails : open;
     }
     claims.push_back({"Fig. 7 (" + s.name + ")", "Volumetric strain under the flexible membrane is about twice the rigid wall's (1.5-2.5x, contractive)",
-                      "final eps_v ball " + pm(vb, 100, "%.3f") + " %, rigid " + pm(vr, 100, "%.3f") + " %", v7});
+                      "final eps_v ball " + pm(vb, 100, "%.3f") + " %, rigid " + pm(vr, 100, "%.3f") + " %; ball / rigid, paired by seed = " +
+                          pm(ratio, 1, "%.2f"),
+                      v7});
     // Fig. 8: flexible specimens barrel.
     const MeanError bb = ball->of(&M::max_barrelling);
     claims.push_back({"Fig. 8 (" + s.name + ")", "The flexible-membrane specimen barrels (max barrelling above 1 %)",
@@ -89,36 +89,34 @@ std::string claims_section(const SectionContext& c) {
                       positive({bb.mean - 0.01, bb.standard_error, bb.n})});
     // Fig. 13: the boundary changes the fabric evolution.
     const MeanError ab = ball->of(&M::max_anisotropy), ar = rigid->of(&M::max_anisotropy);
-    const MeanError da = difference(ab, ar);
+    const MeanError da = paired(*ball, *rigid, [](const M& a, const M& b) { return a.max_anisotropy - b.max_anisotropy; });
     claims.push_back({"Fig. 13 (" + s.name + ")", "The boundary changes the fabric anisotropy (max a differs, ball vs rigid)",
-                      "max a ball " + pm(ab, 1, "%.3f") + ", rigid " + pm(ar, 1, "%.3f") + ", difference " + pm(da, 1, "%+.3f"),
+                      "max a ball " + pm(ab, 1, "%.3f") + ", rigid " + pm(ar, 1, "%.3f") + ", difference paired by seed " + pm(da, 1, "%+.3f"),
                       positive({std::abs(da.mean), da.standard_error, da.n})});
   }
   claims.push_back({"Fig. 10", "The boundary changes the distribution of contact forces",
                     "not reduced to one number here: see the normal-force PDF overlays of the triaxial section", open});
-  for (const TriaxialStudy& s : studies) {
-    if (s.name != "thickness") continue;
-    const StudyResult r = run_study(s, c);
-    std::vector<MeanError> q;
+  for (const StudyResult& r : results) {
+    if (r.study.name != "thickness") continue;
     std::string numbers;
-    for (const EnsembleRuns& e : r.ensembles) {
-      q.push_back(e.of(&M::peak_q));
-      numbers += (numbers.empty() ? "" : ", ") + e.case_name + " " + pm(q.back(), 1e-3, "%.2f") + " kPa";
-    }
+    for (const EnsembleRuns& e : r.ensembles)
+      numbers += (numbers.empty() ? "" : ", ") + e.case_name + " " + pm(e.of(&M::peak_q), 1e-3, "%.2f") + " kPa";
     Verdict v = holds;
-    for (std::size_t k = 1; k < q.size(); ++k) {
-      const Verdict step = positive(difference(q[k], q[k - 1]));
+    for (std::size_t k = 1; k < r.ensembles.size(); ++k) {
+      const MeanError rise = paired(r.ensembles[k], r.ensembles[k - 1], [](const M& a, const M& b) { return a.peak_q - b.peak_q; });
+      numbers += "; " + r.ensembles[k].case_name + " - " + r.ensembles[k - 1].case_name + " " + pm(rise, 1e-3, "%+.2f") + " kPa";
+      const Verdict step = positive(rise);
       if (step.word == fails.word) v = fails;
       else if (step.word == open.word && v.word != fails.word) v = open;
     }
-    claims.push_back({"Fig. 14", "A thicker membrane gives a larger q (peak q rises from M1 to M3)", "peak q " + numbers, v});
+    claims.push_back({"Fig. 14", "A thicker membrane gives a larger q (peak q rises from M1 to M3)", "peak q " + numbers + " (paired by seed)", v});
   }
 
   std::string body = "<p>Verdicts: <b>holds</b> or <b>does not hold</b> when the ensemble difference is clear of "
                      "the threshold by twice its standard error; <b>open</b> otherwise, and always with a single seed.</p>\n"
                      "<table>\n<tr><th>figure</th><th>claim</th><th>numbers (mean ± standard error)</th><th>verdict</th></tr>\n";
   for (const Claim& k : claims)
-    body += "<tr><td>" + html::escape(k.figure) + "</td><td>" + html::escape(k.claim) + "</td><td>" + html::escape(k.numbers) +
+    body += "<tr><td>" + html::escape(k.figure) + "</td><td class=\"text\">" + html::escape(k.claim) + "</td><td class=\"text\">" + html::escape(k.numbers) +
             "</td><td class=\"" + k.verdict.css + "\">" + k.verdict.word + "</td></tr>\n";
   body += "</table>\n<p>From the runs of the triaxial section; made by <code>" + html::escape(c.invocation) +
           "</code> at commit " + html::escape(c.commit) + ".</p>\n";

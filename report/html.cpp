@@ -58,14 +58,14 @@ std::string base64(const std::string& bytes) {
 
 }  // namespace
 
-std::string figure(const std::filesystem::path& png, const std::string& caption) {
+std::string figure(const std::filesystem::path& png, const std::string& caption, bool wide) {
   std::ifstream in(png, std::ios::binary);
   if (!in) {
     return "<p class=\"missing\">figure missing: " + escape(png.string()) + " was not written (" + escape(caption) +
            ")</p>\n";
   }
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return "<figure><img alt=\"" + escape(png.filename().string()) + "\" src=\"data:image/png;base64," + base64(bytes) +
+  return std::string(wide ? "<figure class=\"wide\">" : "<figure>") + "<img alt=\"" + escape(png.filename().string()) + "\" src=\"data:image/png;base64," + base64(bytes) +
          "\"><figcaption>" + escape(caption) + "</figcaption></figure>\n";
 }
 
@@ -77,10 +77,10 @@ std::string page(const std::string& title, const std::string& subtitle, const st
       "</title>\n<style>\n"
       "body{font-family:sans-serif;max-width:70em;margin:2em auto;padding:0 1em;line-height:1.4;color:#222}\n"
       "table{border-collapse:collapse;margin:0.8em 0}td,th{border:1px solid #bbb;padding:0.2em 0.6em;text-align:right}\n"
-      "th{background:#eee}td:first-child{text-align:left}\n"
+      "th{background:#eee}td:first-child{text-align:left;white-space:nowrap}td.text{text-align:left}\n"
       "figure{margin:1em 1em 1em 0;display:inline-block;vertical-align:top;width:640px;max-width:100%}figure img{width:100%}\n"
-      "figcaption{font-size:0.85em;color:#444}\n"
-      "pre.command{background:#f4f4f4;padding:0.4em;overflow-x:auto}\n"
+      "figure.wide{width:100%}figcaption{font-size:0.85em;color:#444}\n"
+      "pre.command{background:#f4f4f4;padding:0.4em;white-space:pre-wrap;overflow-wrap:anywhere}\n"
       ".missing{color:#a00}.verdict-holds{color:#070}.verdict-fails{color:#a00}.verdict-open{color:#a60}\n"
       "</style>\n</head>\n<body>\n<h1>" +
       escape(title) + "</h1>\n<p>" + escape(subtitle) + "</p>\n<ol>\n";

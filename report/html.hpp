@@ -13,7 +13,8 @@ std::string table(const std::vector<std::string>& header, const std::vector<std:
 
 // The PNG embedded as a data URI (the page stays one file) with a caption; a missing PNG
 // becomes a visible note naming the file, so a report is never silently short of a figure.
-std::string figure(const std::filesystem::path& png, const std::string& caption);
+// `wide`: the page's full width (a figure of several panels).
+std::string figure(const std::filesystem::path& png, const std::string& caption, bool wide = false);
 
 // `text` shown as a command line.
 std::string command(const std::string& text);

@@ -36,7 +36,7 @@ std::string invocation(const ReportOptions& o) {
   if (o.quick) s += " --quick";
   s += " --seeds ";
   for (std::size_t i = 0; i < o.seeds.size(); ++i) s += (i ? "," : "") + std::to_string(o.seeds[i]);
-  s += " --threads " + std::to_string(o.threads) + " --out " + o.out_dir.string();
+  s += " --jobs " + std::to_string(o.jobs) + " --threads " + std::to_string(o.threads) + " --out " + o.out_dir.string();
   return s;
 }
 
@@ -45,9 +45,15 @@ std::string invocation(const ReportOptions& o) {
 std::filesystem::path run_report(const ReportOptions& options, const std::function<void(const std::string&)>& progress) {
   ReportOptions o = options;
   if (o.seeds.empty()) o.seeds = o.quick ? std::vector<std::int64_t>{1} : std::vector<std::int64_t>{1, 2, 3, 4};
-  for (std::int64_t s : o.seeds)
+  for (std::size_t k = 0; k < o.seeds.size(); ++k) {
+    const std::int64_t s = o.seeds[k];
     if (s < 0) throw Error("report --seeds: seed " + std::to_string(s) + " is negative; seeds are integers >= 0");
+    for (std::size_t j = 0; j < k; ++j)
+      if (o.seeds[j] == s) throw Error("report --seeds: seed " + std::to_string(s) + " is given twice");
+  }
   if (o.threads < 0) throw Error("report --threads: " + std::to_string(o.threads) + " is negative; 0 = all cores");
+  if (o.jobs < 1 || o.jobs > 1024)
+    throw Error("report --jobs: " + std::to_string(o.jobs) + " is outside [1, 1024] (triaxial processes at a time)");
   io::ensure_writable_directory(o.out_dir);
 
   const std::string commit = source_commit();

@@ -16,7 +16,9 @@ struct ReportOptions {
   bool quick = false;               // small sizes (minutes): ratios 10-20, --quick triaxial specimens
   std::vector<std::int64_t> seeds;  // packing seeds of the triaxial ensembles (empty: 1 quick, 1-4 full)
   int threads = 1;                  // OpenMP threads per triaxial run
+  int jobs = 1;                     // triaxial processes at a time (one per case and seed)
   bool quiet = false;               // no progress lines from the runs
+  std::filesystem::path executable; // the flexmem binary that runs the triaxial cases, one process each
 };
 
 // What a section's build function gets.

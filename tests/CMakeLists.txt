@@ -18,6 +18,9 @@ function(flexmem_test_folder folder library)
   target_link_libraries(test_${folder} PRIVATE ${library})
   target_compile_definitions(test_${folder} PRIVATE
     FLEXMEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXMEM_BINARY="$<TARGET_FILE:flexmem>")
+  if(folder STREQUAL "report")
+    add_dependencies(test_${folder} flexmem)  # the triaxial chapter runs its seeds with the real binary
+  endif()
   if(folder STREQUAL "apps")
     add_dependencies(test_${folder} flexmem)  # the CLI tests run the real binary
     if(FLEXMEM_SANITIZE)

@@ -61,49 +61,59 @@ std::vector<std::int64_t> parse_seed_list(const std::string& text) {
 }
 
 CompareEnsembleResult run_compare_ensemble(const TriaxialCase& c, const CompareEnsembleOptions& options) {
-  check_boundary_list(options.boundaries);
+  return run_compare_ensembles({{c, options.out_dir, options.boundaries}}, options).front();
+}
+
+std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<EnsembleCase>& cases, const CompareEnsembleOptions& options) {
+  const auto boundaries_of = [&](const EnsembleCase& e) -> const std::vector<std::string>& {
+    return e.boundaries.empty() ? options.boundaries : e.boundaries;
+  };
+  for (const EnsembleCase& e : cases) check_boundary_list(boundaries_of(e));
   if (options.seeds.empty()) throw Error("--seeds: give at least one seed");
   if (options.jobs < 1 || options.jobs > 1024)
     throw Error("--jobs " + std::to_string(options.jobs) + ": the number of processes at a time must be in [1, 1024]");
   if (options.executable.empty() || !std::filesystem::exists(options.executable))
     throw Error("compare --seeds: cannot find the flexmem executable '" + options.executable.string() + "' to run the seeds");
-  validate(c);
+  for (const EnsembleCase& e : cases) validate(e.c);
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = options.threads >= 0 ? options.threads : std::max(1, hardware / options.jobs);
 
   // Every seed's resolved case; a folder that holds another case is an error before anything starts.
   struct Seed {
+    std::size_t which;  // index into cases
     std::int64_t seed;
     std::filesystem::path dir;
     std::string case_toml;
     bool finished;
   };
   std::vector<Seed> seeds;
-  for (std::int64_t seed : options.seeds) {
-    TriaxialCase s = c;
-    s.run.seed = seed;
-    s.run.threads = 0;  // chosen per process (--threads); results do not depend on it
-    const std::filesystem::path dir = options.out_dir / seed_folder(seed);
-    const std::string text = to_toml(s);
-    const std::filesystem::path file = dir / "case.toml";
-    if (std::filesystem::exists(file) && slurp(file) != text)
-      throw Error(file.string() + " holds another case than the one asked for (seed " + std::to_string(seed) +
-                  "); give another --out or remove " + dir.string());
-    bool finished = std::filesystem::exists(file);
-    for (const std::string& b : options.boundaries) finished = finished && run_finished(dir / b);
-    seeds.push_back({seed, dir, text, finished});
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    for (std::int64_t seed : options.seeds) {
+      TriaxialCase s = cases[k].c;
+      s.run.seed = seed;
+      s.run.threads = 0;  // chosen per process (--threads); results do not depend on it
+      const std::filesystem::path dir = cases[k].out_dir / seed_folder(seed);
+      const std::string text = to_toml(s);
+      const std::filesystem::path file = dir / "case.toml";
+      if (std::filesystem::exists(file) && slurp(file) != text)
+        throw Error(file.string() + " holds another case than the one asked for (seed " + std::to_string(seed) +
+                    "); give another --out or remove " + dir.string());
+      bool finished = std::filesystem::exists(file);
+      for (const std::string& b : boundaries_of(cases[k])) finished = finished && run_finished(dir / b);
+      seeds.push_back({k, seed, dir, text, finished});
+    }
   }
 
-  io::ensure_writable_directory(options.out_dir);
-  CompareEnsembleResult result;
+  for (const EnsembleCase& e : cases) io::ensure_writable_directory(e.out_dir);
+  std::vector<CompareEnsembleResult> results(cases.size());
   std::vector<io::ChildCommand> commands;
   std::vector<std::size_t> pending;
-  std::string boundary_list;
-  for (const std::string& b : options.boundaries) boundary_list += (boundary_list.empty() ? "" : ",") + b;
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     const Seed& s = seeds[i];
+    std::string boundary_list;
+    for (const std::string& b : boundaries_of(cases[s.which])) boundary_list += (boundary_list.empty() ? "" : ",") + b;
     if (s.finished) {
-      result.reused.push_back(s.seed);
+      results[s.which].reused.push_back(s.seed);
       continue;
     }
     io::ensure_writable_directory(s.dir);
@@ -113,9 +123,13 @@ CompareEnsembleResult run_compare_ensemble(const TriaxialCase& c, const CompareE
                         s.dir / "compare.log"});
     pending.push_back(i);
   }
+  // One case names its seeds by number (as compare --seeds always did), several by folder.
+  const auto name = [&](const Seed& s) {
+    return cases.size() == 1 ? "seed " + std::to_string(s.seed) : s.dir.string();
+  };
   if (!options.quiet) {
     std::fprintf(stderr, "compare: %zu seeds finished before, %zu to run, %d at a time with %d threads each\n",
-                 result.reused.size(), pending.size(), options.jobs, threads);
+                 seeds.size() - pending.size(), pending.size(), options.jobs, threads);
   }
 
   std::string failures;
@@ -125,15 +139,15 @@ CompareEnsembleResult run_compare_ensemble(const TriaxialCase& c, const CompareE
         commands, options.jobs, [] { return StopSignalGuard::stop_requested(); },
         [&](std::size_t k, int code) {
           if (!options.quiet)
-            std::fprintf(stderr, "compare: seed %lld %s\n", static_cast<long long>(seeds[pending[k]].seed),
+            std::fprintf(stderr, "compare: %s %s\n", name(seeds[pending[k]]).c_str(),
                          code == 0 ? "finished" : ("stopped (exit " + std::to_string(code) + ")").c_str());
         });
     for (std::size_t k = 0; k < codes.size(); ++k) {
       const Seed& s = seeds[pending[k]];
       if (codes[k] == 0) {
-        result.ran.push_back(s.seed);
+        results[s.which].ran.push_back(s.seed);
       } else {
-        failures += "\n  seed " + std::to_string(s.seed) + ": " +
+        failures += "\n  " + name(s) + ": " +
                     (codes[k] < 0 ? std::string("not started (interrupted)") : "exit " + std::to_string(codes[k]) + ", see " + (s.dir / "compare.log").string());
       }
     }
@@ -143,13 +157,16 @@ CompareEnsembleResult run_compare_ensemble(const TriaxialCase& c, const CompareE
                 "same command is run again):" + failures);
   }
 
-  std::vector<EnsembleMember> members;
-  for (const Seed& s : seeds)
-    for (const std::string& b : options.boundaries) members.push_back({b, s.seed, std::filesystem::path(seed_folder(s.seed)) / b});
-  io::write_file_atomically(options.out_dir / "ensemble_runs.csv", ensemble_runs_csv(members));
-  for (EnsembleMember& m : members) m.run_dir = options.out_dir / m.run_dir;
-  result.figures = write_ensemble_statistics(members, options.out_dir, options.plot);
-  return result;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    std::vector<EnsembleMember> members;
+    for (const Seed& s : seeds)
+      if (s.which == k)
+        for (const std::string& b : boundaries_of(cases[k])) members.push_back({b, s.seed, std::filesystem::path(seed_folder(s.seed)) / b});
+    io::write_file_atomically(cases[k].out_dir / "ensemble_runs.csv", ensemble_runs_csv(members));
+    for (EnsembleMember& m : members) m.run_dir = cases[k].out_dir / m.run_dir;
+    results[k].figures = write_ensemble_statistics(members, cases[k].out_dir, options.plot);
+  }
+  return results;
 }
 
 }  // namespace flexmem::triaxial

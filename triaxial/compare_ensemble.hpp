@@ -42,4 +42,15 @@ struct CompareEnsembleResult {
 // (its log) -- the finished ones are kept and reused next time.
 CompareEnsembleResult run_compare_ensemble(const TriaxialCase& c, const CompareEnsembleOptions& options);
 
+// Several cases, each into its own folder (options.out_dir is not used) with its own boundaries
+// (empty: options.boundaries), their seeds sharing one pool of options.jobs processes; per case
+// what run_compare_ensemble returns, in order. Every case and folder is checked before anything
+// starts.
+struct EnsembleCase {
+  TriaxialCase c;
+  std::filesystem::path out_dir;
+  std::vector<std::string> boundaries;
+};
+std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<EnsembleCase>& cases, const CompareEnsembleOptions& options);
+
 }  // namespace flexmem::triaxial

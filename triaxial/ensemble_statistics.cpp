@@ -208,29 +208,39 @@ std::vector<EnsembleMember> read_ensemble_runs(const std::filesystem::path& csv_
   return members;
 }
 
-std::string write_ensemble_statistics(const std::vector<EnsembleMember>& members, const std::filesystem::path& dir, bool plot) {
-  std::vector<EnsembleSeries> series;
-  double interval = 0.0;
+EnsembleHistories read_ensemble_histories(const std::vector<EnsembleMember>& members) {
+  EnsembleHistories h;
   for (const EnsembleMember& m : members) {
     const std::filesystem::path file = m.run_dir / checkpoint_file_name;
     if (!std::filesystem::exists(file)) throw Error("ensemble: " + m.run_dir.string() + " holds no run (no " + checkpoint_file_name + ")");
     TriaxialCheckpoint cp = read_triaxial_checkpoint(file);
     if (cp.driver.stage != TriaxialStage::done)
       throw Error("ensemble: the run in " + m.run_dir.string() + " has not finished (stage " + stage_name(cp.driver.stage) + ")");
-    if (interval == 0.0) interval = parse_triaxial_case(cp.record.case_toml, file.string() + ":/record/case").output.strain_interval;
-    series.push_back({m.group, m.seed, std::move(cp.record.history)});
+    if (h.strain_interval == 0.0)
+      h.strain_interval = parse_triaxial_case(cp.record.case_toml, file.string() + ":/record/case").output.strain_interval;
+    h.series.push_back({m.group, m.seed, std::move(cp.record.history)});
   }
-  const EnsembleTables t = ensemble_statistics(series, interval);
+  return h;
+}
+
+std::string write_ensemble_tables(const EnsembleTables& t, const std::filesystem::path& dir, bool plot, const std::string& title) {
   io::ensure_writable_directory(dir);
   io::write_file_atomically(dir / "ensemble.csv", ensemble_csv(t));
   io::write_file_atomically(dir / "ensemble_differences.csv", ensemble_differences_csv(t));
   if (!plot) return "";
   try {
-    io::run_plot_script("plot_ensemble.py", {dir.string()});
+    std::vector<std::string> args = {dir.string()};
+    if (!title.empty()) args.insert(args.end(), {"--title", title});
+    io::run_plot_script("plot_ensemble.py", args);
     return "figures: ensemble PNGs written to " + dir.string();
   } catch (const Error& e) {
     return std::string("figures: ") + e.what();
   }
+}
+
+std::string write_ensemble_statistics(const std::vector<EnsembleMember>& members, const std::filesystem::path& dir, bool plot) {
+  const EnsembleHistories h = read_ensemble_histories(members);
+  return write_ensemble_tables(ensemble_statistics(h.series, h.strain_interval), dir, plot);
 }
 
 }  // namespace flexmem::triaxial

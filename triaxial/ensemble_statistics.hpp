@@ -68,10 +68,22 @@ std::string ensemble_differences_csv(const EnsembleTables& t);  // pair,axial_st
 std::string ensemble_runs_csv(const std::vector<EnsembleMember>& members);
 std::vector<EnsembleMember> read_ensemble_runs(const std::filesystem::path& csv_path);
 
-// Reads every member's history from its checkpoint (the run must have finished), computes the
-// statistics on the grid of the first run's output.strain_interval, writes DIR/ensemble.csv and
-// DIR/ensemble_differences.csv atomically and, if plot, the figures (a plotting failure is
+// Every member's history, read from its checkpoint (the run must have finished; throws
+// flexmem::Error naming the folder otherwise), in the members' order, and the grid interval:
+// the first run's output.strain_interval.
+struct EnsembleHistories {
+  std::vector<EnsembleSeries> series;
+  double strain_interval = 0.0;
+};
+EnsembleHistories read_ensemble_histories(const std::vector<EnsembleMember>& members);
+
+// Writes DIR/ensemble.csv and DIR/ensemble_differences.csv atomically and, if plot, the figures
+// (scripts/plot_ensemble.py, `title` naming the ensemble in theirs; a plotting failure is
 // reported in the returned text, not thrown). Returns a one-line note about the figures.
+std::string write_ensemble_tables(const EnsembleTables& t, const std::filesystem::path& dir, bool plot,
+                                  const std::string& title = "");
+
+// read_ensemble_histories, ensemble_statistics on its grid, write_ensemble_tables.
 std::string write_ensemble_statistics(const std::vector<EnsembleMember>& members, const std::filesystem::path& dir, bool plot);
 
 }  // namespace flexmem::triaxial

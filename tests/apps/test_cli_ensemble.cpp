@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/csv_table.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/run_flexmem.hpp"
 #include "tests/support/tiny_case.hpp"
@@ -18,43 +19,12 @@ using flexmem::testing::fresh_dir;
 using flexmem::testing::run_flexmem;
 using flexmem::testing::slurp;
 
+using Table = flexmem::testing::CsvTable;
+using flexmem::testing::read_csv;
+
 namespace {
 
-using Table = std::vector<std::map<std::string, std::string>>;
-
-Table read_csv(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::vector<std::string> header;
-  Table rows;
-  auto cells = [](const std::string& l) {
-    std::vector<std::string> out;
-    std::stringstream s(l);
-    for (std::string c; std::getline(s, c, ',');) out.push_back(c);
-    return out;
-  };
-  if (std::getline(in, line)) header = cells(line);
-  while (std::getline(in, line)) {
-    const auto c = cells(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t k = 0; k < header.size() && k < c.size(); ++k) row[header[k]] = c[k];
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// q of a run's history.csv at axial strain e, interpolated linearly between shear rows.
-double history_q_at(const std::filesystem::path& run, double e) {
-  double e0 = NAN, q0 = NAN;
-  for (auto& row : read_csv(run / "history.csv")) {
-    if (row["stage"] != "shear" && row["stage"] != "done") continue;
-    const double ea = std::stod(row["axial_strain"]), q = std::stod(row["q_Pa"]);
-    if (ea >= e) return std::isnan(e0) || ea == e0 ? q : q0 + (q - q0) * (e - e0) / (ea - e0);
-    e0 = ea;
-    q0 = q;
-  }
-  return q0;
-}
+double history_q_at(const std::filesystem::path& run, double e) { return flexmem::testing::history_value_at(run, "q_Pa", e); }
 
 }  // namespace
 
