@@ -3,7 +3,8 @@
 
     /usr/bin/python3 scripts/start_of_shear.py DIR [--strain 0.002] [--at 0.01,0.02,0.04]
 
-DIR is the --out folder of `flexmem compare CASE --seeds A-B` (DIR/seed-<n>/<boundary>/history.csv).
+DIR is the --out folder of `flexmem compare CASE --seeds A-B` (DIR/seed-<n>/<boundary>/history.csv)
+or of a plain `flexmem compare` (DIR/<boundary>/history.csv).
 Per seed and boundary: the change of eps_v (Eq. 28 volume and Voronoi volume, %) from the start of
 shearing to --strain of axial strain (linear interpolation between history rows) and of the core
 porosity, and on the first shearing row the measured over the applied sigma_3 and the core porosity; then per boundary the mean and standard error
@@ -48,8 +49,9 @@ def fmt(m, se, digits, sign="+"):
 
 def start_table(out_dir, strain):
     runs = {}
-    for d in sorted(glob.glob(os.path.join(out_dir, "seed-*")), key=lambda p: int(re.sub(r"\D", "", os.path.basename(p)))):
-        seed = int(os.path.basename(d)[5:])
+    folders = sorted(glob.glob(os.path.join(out_dir, "seed-*")), key=lambda p: int(re.sub(r"\D", "", os.path.basename(p))))
+    for d in folders or [out_dir]:  # a plain compare folder (no --seeds) is one run per boundary
+        seed = int(os.path.basename(d)[5:]) if folders else "run.seed"
         for b in ORDER:
             path = os.path.join(d, b, "history.csv")
             if not os.path.exists(path):
