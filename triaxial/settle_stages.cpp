@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "triaxial/fabric.hpp"
 #include "triaxial/run.hpp"
 
 namespace flexmem::triaxial {
@@ -71,10 +72,11 @@ bool TriaxialRun::settle() {
     advance();
   }
   if (st_.stage == TriaxialStage::install) {
-    const HistoryRow row = measure();
-    if (row.coordination < 2.0) {
+    // The coordination only (a whole row would tessellate the specimen for nothing).
+    const double coordination = triaxial::coordination_number(contact_sets(sys_->contacts()).pairs, st_.cell.specimen).mean;
+    if (coordination < 2.0) {
       note("warning: the specimen lost its contact network when the membrane replaced the wall (coordination " +
-           fmt("%.2f", row.coordination) + "): it is too loose to stand; lower specimen.consolidation_friction for a denser specimen");
+           fmt("%.2f", coordination) + "): it is too loose to stand; lower specimen.consolidation_friction for a denser specimen");
     }
     for (int k : {st_.cell.bottom, st_.cell.top}) sys_->plane_wall(k).servo = servo();
     boundary_->enter_stage(TriaxialStage::release);

@@ -42,9 +42,8 @@ bool TriaxialRun::shear() {
     const bool snapshot = st_.next_snapshot < static_cast<int>(snaps.size()) && strain >= snaps[st_.next_snapshot] - 1e-12;
     if (output || snapshot) {
       boundary_->before_row(TriaxialStage::shear);
-      const HistoryRow row = measure();
-      if (output) {
-        add_row(row);
+      if (output) {  // a row is measured only where it is written (a snapshot alone needs none)
+        add_row(measure());
         while (st_.next_output <= strain + 1e-12) st_.next_output += case_.output.strain_interval;
       }
       while (st_.next_snapshot < static_cast<int>(snaps.size()) && strain >= snaps[st_.next_snapshot] - 1e-12) {

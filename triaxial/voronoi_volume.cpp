@@ -2,9 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <limits>
 #include <functional>
+#include <omp.h>
 #include <optional>
 #include <string>
 #include <voro++/voro++.hh>
@@ -307,6 +309,7 @@ class ContactClosure {
 
 using Inside = std::function<bool(const Point&)>;                            // point in units
 using CellVolume = std::function<double(voro::voronoicell&, const Point&)>;  // cell, centre in units
+using MakeCellVolume = std::function<CellVolume()>;                         // one closure per thread
 
 void check_platens(double bottom_z, double top_z) {
   if (!(std::isfinite(bottom_z) && std::isfinite(top_z) && top_z > bottom_z)) {
@@ -366,34 +369,56 @@ void check_core(const CoreRegion& core, double bottom_z, double top_z, double un
 }
 
 // Radical tessellation inside `box` (in units; its z range is the platens), each cell closed by
-// cell_volume, summed in input order.
+// a closure from make_cell_volume, summed in input order. Each of `threads` threads has its own
+// container (voro++'s radical search keeps its scratch there) and closure and computes every
+// threads-th cell: a cell does not depend on who computes it, so neither does the result.
 VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<double>& radii, double unit,
-                         const Box& box, const CellVolume& cell_volume, const CoreRegion& core,
-                         bool with_cell_volumes) {
+                         const Box& box, const MakeCellVolume& make_cell_volume, const CoreRegion& core,
+                         bool with_cell_volumes, int threads) {
   const int n = static_cast<int>(centres.size());
   const Point size = box.sizes();
   // About 5.6 particles per block, as voro++'s own pre_container chooses: O(N) neighbour search.
   const double per_length = std::cbrt(n / (5.6 * size.prod()));
   std::array<int, 3> blocks;
   for (int d = 0; d < 3; ++d) blocks[d] = std::clamp(static_cast<int>(size[d] * per_length) + 1, 1, 1024);
-  voro::container_poly con(box.min().x(), box.max().x(), box.min().y(), box.max().y(), box.min().z(), box.max().z(),
-                           blocks[0], blocks[1], blocks[2], false, false, false, 8);
-  for (int i = 0; i < n; ++i) {
-    const Point c = centres[i] / unit;
-    con.put(i, c.x(), c.y(), c.z(), radii[i] / unit);
-  }
-  if (con.total_particles() != n) throw Error(kWhat + ": a particle lies on the container's edge");
 
   std::vector<double> volume(n, 0.0);
-  voro::voronoicell cell;
-  voro::c_loop_all loop(con);
-  // The closure acts on the finished cell, not as a container wall (which would cut the initial
-  // whole-box cell first): plane cuts commute, and the finished cell bounds the facets to look at.
-  if (loop.start()) do {
-      double x, y, z;
-      loop.pos(x, y, z);
-      if (con.compute_cell(cell, loop)) volume[loop.pid()] = cell_volume(cell, Point(x, y, z)) * unit * unit * unit;
-    } while (loop.inc());
+  bool on_edge = false;
+  std::exception_ptr failure;
+#pragma omp parallel num_threads(std::max(1, threads))
+  {
+    try {
+      voro::container_poly con(box.min().x(), box.max().x(), box.min().y(), box.max().y(), box.min().z(), box.max().z(),
+                               blocks[0], blocks[1], blocks[2], false, false, false, 8);
+      for (int i = 0; i < n; ++i) {
+        const Point c = centres[i] / unit;
+        con.put(i, c.x(), c.y(), c.z(), radii[i] / unit);
+      }
+      if (con.total_particles() != n) {
+#pragma omp atomic write
+        on_edge = true;
+      } else {
+        const CellVolume cell_volume = make_cell_volume();
+        const int me = omp_get_thread_num(), team = omp_get_num_threads();
+        voro::voronoicell cell;
+        voro::c_loop_all loop(con);
+        // The closure acts on the finished cell, not as a container wall (which would cut the initial
+        // whole-box cell first): plane cuts commute, and the finished cell bounds the facets to look at.
+        int k = 0;
+        if (loop.start()) do {
+            if (k++ % team != me) continue;
+            double x, y, z;
+            loop.pos(x, y, z);
+            if (con.compute_cell(cell, loop)) volume[loop.pid()] = cell_volume(cell, Point(x, y, z)) * unit * unit * unit;
+          } while (loop.inc());
+      }
+    } catch (...) {
+#pragma omp critical(flexmem_voronoi_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  if (on_edge) throw Error(kWhat + ": a particle lies on the container's edge");
 
   VoronoiVolume out;
   for (int i = 0; i < n; ++i) {
@@ -431,7 +456,8 @@ CoreRegion default_core_region(double specimen_radius, double bottom_z, double t
 }
 
 VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vector<double>& radii, double bottom_z,
-                             double top_z, const RigidCylinder& wall, const CoreRegion& core, bool with_cell_volumes) {
+                             double top_z, const RigidCylinder& wall, const CoreRegion& core, bool with_cell_volumes,
+                             int threads) {
   check_platens(bottom_z, top_z);
   const double unit = check_spheres(centres, radii);
   require_positive(kWhat, "wall radius", wall.radius, "m");
@@ -443,15 +469,17 @@ VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vecto
   if (core.defined()) check_core(core, bottom_z, top_z, unit, inside, name);
   const double corner = wall.radius / std::cos(M_PI / wall.sides) / unit;  // polygon circumradius
   const Box box(Point(-corner, -corner, bottom_z / unit), Point(corner, corner, top_z / unit));
-  const CellVolume cut = [&](voro::voronoicell& c, const Point& p) {
-    return polygon.cut_cell(c, p.x(), p.y(), p.z()) ? c.volume() : 0.0;
+  const MakeCellVolume cut = [&] {  // one wall per thread: cut_cell is not const
+    return CellVolume([wall = polygon](voro::voronoicell& c, const Point& p) mutable {
+      return wall.cut_cell(c, p.x(), p.y(), p.z()) ? c.volume() : 0.0;
+    });
   };
-  return tessellate(centres, radii, unit, box, cut, core, with_cell_volumes);
+  return tessellate(centres, radii, unit, box, cut, core, with_cell_volumes, threads);
 }
 
 VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vector<double>& radii, double bottom_z,
                              double top_z, const ContactSurface& membrane, const CoreRegion& core,
-                             bool with_cell_volumes) {
+                             bool with_cell_volumes, int threads) {
   check_platens(bottom_z, top_z);
   const double unit = check_spheres(centres, radii);
   require_non_negative(kWhat, "membrane offset", membrane.offset, "m");
@@ -465,8 +493,10 @@ VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vecto
   const Point margin(1e-9 * b.sizes().x(), 1e-9 * b.sizes().y(), 0.0);
   const Box box(Point(b.min().x(), b.min().y(), bottom_z / unit) - margin,
                 Point(b.max().x(), b.max().y(), top_z / unit) + margin);
-  const CellVolume close = [&](voro::voronoicell& c, const Point& p) { return surface.volume_inside(c, p); };
-  return tessellate(centres, radii, unit, box, close, core, with_cell_volumes);
+  const MakeCellVolume close = [&] {  // one copy of the surface per thread: it keeps clipping scratch
+    return CellVolume([mine = surface](voro::voronoicell& c, const Point& p) mutable { return mine.volume_inside(c, p); });
+  };
+  return tessellate(centres, radii, unit, box, close, core, with_cell_volumes, threads);
 }
 
 }  // namespace flexmem::triaxial

@@ -64,11 +64,12 @@ struct VoronoiVolume {
 // laterally by the rigid wall or the membrane's contact surface. Throws flexmem::Error for
 // mismatched sizes, a non-positive radius, a centre outside the container, a core region
 // outside the specimen (beyond the platens or the lateral closure) or one holding no centre.
+// `threads` share the cells; the result does not depend on their number, bit for bit.
 VoronoiVolume voronoi_volume(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                              double bottom_z, double top_z, const RigidCylinder& wall, const CoreRegion& core,
-                             bool with_cell_volumes = false);
+                             bool with_cell_volumes = false, int threads = 1);
 VoronoiVolume voronoi_volume(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                              double bottom_z, double top_z, const ContactSurface& membrane, const CoreRegion& core,
-                             bool with_cell_volumes = false);
+                             bool with_cell_volumes = false, int threads = 1);
 
 }  // namespace flexmem::triaxial

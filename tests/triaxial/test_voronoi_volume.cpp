@@ -168,6 +168,27 @@ TEST_CASE("voronoi volume: closed by the offset hexagonal-lattice membrane", "[v
   CHECK(v.core_porosity == Approx(rigid.core_porosity).epsilon(1e-12));
 }
 
+TEST_CASE("voronoi volume: the same cells bit for bit on any thread count", "[voronoi_volume]") {
+  const double R = 0.02, H = 0.04;
+  const Spheres s = random_spheres(500, 0.001, 0.0016, R, H, 11);
+  const CoreRegion core = default_core_region(R, 0.0, H, 0.0032);
+  const auto one = voronoi_volume(s.centres, s.radii, 0.0, H, RigidCylinder{R}, core, true, 1);
+  const auto hex = small_tube();
+  const Spheres t = jittered_lattice(0.0025, hex.radius - hex.ball_radius - 0.00075, static_cast<int>(hex.height / 0.0025),
+                                     0.0007, 0.0009, 5);
+  const ContactSurface membrane{hex.mesh.triangles, hex.mesh.nodes, hex.ball_radius};
+  const auto one_membrane = voronoi_volume(t.centres, t.radii, 0.0, hex.height, membrane, CoreRegion{}, true, 1);
+  for (int threads : {2, 3}) {
+    const auto many = voronoi_volume(s.centres, s.radii, 0.0, H, RigidCylinder{R}, core, true, threads);
+    CHECK(many.total == one.total);
+    CHECK(many.core_porosity == one.core_porosity);
+    CHECK(many.cell_volumes == one.cell_volumes);
+    const auto many_membrane = voronoi_volume(t.centres, t.radii, 0.0, hex.height, membrane, CoreRegion{}, true, threads);
+    CHECK(many_membrane.total == one_membrane.total);
+    CHECK(many_membrane.cell_volumes == one_membrane.cell_volumes);
+  }
+}
+
 TEST_CASE("voronoi volume: membrane draped into a void", "[voronoi_volume]") {
   const auto hex = small_tube();
   const double H = hex.height, R = hex.radius;

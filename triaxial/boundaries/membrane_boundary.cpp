@@ -56,7 +56,8 @@ BoundaryVolumes MembraneBoundary::volumes() const {
 VoronoiVolume MembraneBoundary::voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                                               const CoreRegion& core) const {
   const std::vector<Eigen::Vector3d> nodes = membrane_positions();
-  return voronoi_volume(centres, radii, bottom(), top(), ContactSurface{triangles_, nodes, surface_offset()}, core);
+  return voronoi_volume(centres, radii, bottom(), top(), ContactSurface{triangles_, nodes, surface_offset()}, core, false,
+                        ctx_.dem.threads());
 }
 
 double MembraneBoundary::sigma3_measured(const BoundaryVolumes& v, double height) const {

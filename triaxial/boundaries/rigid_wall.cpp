@@ -33,7 +33,8 @@ BoundaryVolumes RigidWall::volumes() const {
 VoronoiVolume RigidWall::voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                                        const CoreRegion& core) const {
   const RigidCylinder wall{wall_radius(ctx_.dem, ctx_.cell)};
-  return voronoi_volume(centres, radii, bottom_z(ctx_.dem, ctx_.cell), top_z(ctx_.dem, ctx_.cell), wall, core);
+  return voronoi_volume(centres, radii, bottom_z(ctx_.dem, ctx_.cell), top_z(ctx_.dem, ctx_.cell), wall, core, false,
+                        ctx_.dem.threads());
 }
 
 double RigidWall::sigma3_measured(const BoundaryVolumes&, double) const {
