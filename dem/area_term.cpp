@@ -198,14 +198,21 @@ TriangleStiffness area_term_triangle_stiffness(const AreaTerm& term, const std::
   return G.transpose() * M * G + (term.area_stiffness / term.rest_area) * g * g.transpose();
 }
 
-std::vector<double> area_term_node_stiffness(const std::vector<AreaTerm>& terms,
-                                             const std::vector<Eigen::Vector3d>& rest_nodes) {
-  std::vector<double> out(rest_nodes.size(), 0.0);
+std::vector<double> area_term_node_stiffness(const std::vector<AreaTerm>& terms, int node_count) {
+  std::vector<double> out(static_cast<std::size_t>(node_count), 0.0);
   for (const AreaTerm& term : terms) {
-    const TriangleState s = triangle_state(term, rest_nodes, 0);
+    // x.K.x = sum_T x_T.H_T.x_T <= sum_T |H_T| |x_T|^2, so node k adds at most sum_{T at k} |H_T| / m_k to
+    // omega_max^2 = 2 K / m: K += |H_T| / 2 with |H_T| <= |k_A| |grad A|^2 / A0 + |c|_1 |G|^2, |grad A|^2 =
+    // sum L_k^2 / 4 (|dA/dx_k| = L_k / 2), |G|^2 <= 4 (G: edge-length gradient, rows of two unit vectors).
+    const double grad_area = 0.25 * (term.rest_length[0] * term.rest_length[0] + term.rest_length[1] * term.rest_length[1] +
+                                     term.rest_length[2] * term.rest_length[2]);
     const double coupling = std::abs(term.coupling[0]) + std::abs(term.coupling[1]) + std::abs(term.coupling[2]);
-    for (int k = 0; k < 3; ++k)
-      out[term.nodes[k]] += std::abs(term.area_stiffness) * s.dA[k].squaredNorm() / term.rest_area + 2.0 * coupling;
+    const double norm = std::abs(term.area_stiffness) * grad_area / term.rest_area + 4.0 * coupling;
+    for (int node : term.nodes) {
+      if (node < 0 || node >= node_count)
+        throw Error("area term: node " + std::to_string(node) + " outside the membrane's " + std::to_string(node_count) + " nodes");
+      out[static_cast<std::size_t>(node)] += 0.5 * norm;
+    }
   }
   return out;
 }

@@ -76,9 +76,11 @@ void add_area_term_forces(const std::vector<AreaTerm>& terms, const std::vector<
 using TriangleStiffness = Eigen::Matrix<double, 9, 9>;
 TriangleStiffness area_term_triangle_stiffness(const AreaTerm& term, const std::vector<Eigen::Vector3d>& rest_nodes);
 
-// Largest diagonal stiffness the three-body part adds to one node (sum over its triangles of
-// |k_A| |dA/dx|^2 / A0 + |c| terms), N/m: for the time-step bound of a membrane ball.
-std::vector<double> area_term_node_stiffness(const std::vector<AreaTerm>& terms,
-                                             const std::vector<Eigen::Vector3d>& rest_nodes);
+// Per node (membrane-local ids 0 .. node_count - 1), N/m: the stiffness the three-body part (area
+// term and couplings, linearised about the rest state) adds to each translational dof in the form of
+// the engine's critical time step, dt = sqrt(2 m / K) (dem/time_step.hpp): half the sum over the
+// node's triangles of a bound of the triangle's stiffness norm (area_term.cpp). For the engine's
+// estimate (ContributorStiffness of the area-term contributor) and a membrane ball's mass bound.
+std::vector<double> area_term_node_stiffness(const std::vector<AreaTerm>& terms, int node_count);
 
 }  // namespace flexmem::dem

@@ -34,7 +34,8 @@ bool ForceRegistration::active() const {
   return r && r->contains(id_);
 }
 
-ForceRegistration ForceContributors::add(std::string name, ForceContributor contributor, int order) {
+ForceRegistration ForceContributors::add(std::string name, ForceContributor contributor, int order,
+                                         ContributorStiffness stiffness) {
   if (name.empty()) throw Error("force contributor: the name must not be empty");
   if (!contributor) throw Error("force contributor '" + name + "': the function is empty");
   if (calling_) throw Error("force contributor '" + name + "': cannot register from inside a contributor");
@@ -45,7 +46,7 @@ ForceRegistration ForceContributors::add(std::string name, ForceContributor cont
   // After every entry of a lower or equal order: equal orders keep registration order.
   const auto at =
       std::upper_bound(entries_.begin(), entries_.end(), order, [](int o, const Entry& e) { return o < e.order; });
-  entries_.insert(at, Entry{std::move(name), order, id, std::move(contributor), false});
+  entries_.insert(at, Entry{std::move(name), order, id, std::move(contributor), std::move(stiffness), false});
   return ForceRegistration(weak_from_this(), id);
 }
 
@@ -62,6 +63,15 @@ void ForceContributors::call(Particles& p, double time) {
   calling_ = true;
   for (std::size_t k = 0; k < entries_.size(); ++k)
     if (!entries_[k].removed) entries_[k].contributor(p, time);
+}
+
+void ForceContributors::add_stiffness(const Particles& p, std::vector<double>& stiffness) const {
+  for (const Entry& e : entries_)
+    if (!e.removed && e.stiffness) e.stiffness(p, stiffness);
+}
+
+bool ForceContributors::any_stiffness() const {
+  return std::any_of(entries_.begin(), entries_.end(), [](const Entry& e) { return !e.removed && e.stiffness; });
 }
 
 std::vector<std::string> ForceContributors::names() const {

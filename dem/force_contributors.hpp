@@ -20,6 +20,10 @@ namespace flexmem::dem {
 
 // Adds to p.force / p.torque at the current state; time = the DEM time, s.
 using ForceContributor = std::function<void(Particles& p, double time)>;
+// Optional, for the engine's critical time step (dem/time_step.hpp): adds to stiffness[i] the
+// stiffness (N/m) the contributor gives each translational dof of particle i, in the estimate's
+// form dt = sqrt(2 m / K) (what a spring of that stiffness to a fixed point would give).
+using ContributorStiffness = std::function<void(const Particles& p, std::vector<double>& stiffness)>;
 
 class ForceContributors;
 
@@ -48,9 +52,14 @@ class ForceContributors : public std::enable_shared_from_this<ForceContributors>
  public:
   // Held by a std::shared_ptr (registrations refer to it weakly). Throws flexmem::Error for
   // an empty name, a taken name, an empty function, or a call from inside a contributor.
-  [[nodiscard]] ForceRegistration add(std::string name, ForceContributor contributor, int order);
+  // `stiffness` may be empty (the contributor adds nothing to the time-step estimate).
+  [[nodiscard]] ForceRegistration add(std::string name, ForceContributor contributor, int order,
+                                      ContributorStiffness stiffness = {});
   // Calls every contributor in order; one removed meanwhile is skipped.
   void call(Particles& p, double time);
+  // Adds every registered contributor's stiffness (ContributorStiffness) to `stiffness`.
+  void add_stiffness(const Particles& p, std::vector<double>& stiffness) const;
+  bool any_stiffness() const;
   bool empty() const { return entries_.empty(); }
   std::vector<std::string> names() const;  // in call order
 
@@ -61,6 +70,7 @@ class ForceContributors : public std::enable_shared_from_this<ForceContributors>
     int order = 0;
     std::uint64_t id = 0;  // registration sequence: ties in order keep it
     ForceContributor contributor;
+    ContributorStiffness stiffness;  // may be empty
     bool removed = false;  // removed during call(): skipped, erased when the call ends
   };
   bool contains(std::uint64_t id) const;

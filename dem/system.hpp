@@ -99,8 +99,10 @@ class DemSystem {
   // last one). Registrations follow a moved DemSystem and turn inert when it is destroyed
   // or assigned over.
   // With none registered and no bonds, damping and the second half kick stay fused into the
-  // force sweep.
-  [[nodiscard]] ForceRegistration add_force_contributor(std::string name, ForceContributor contributor, int order = 0);
+  // force sweep. `stiffness` (optional) puts the contributor's stiffness into critical_time_step();
+  // it counts from the registration on, a removed one until the next neighbour-list build.
+  [[nodiscard]] ForceRegistration add_force_contributor(std::string name, ForceContributor contributor, int order = 0,
+                                                        ContributorStiffness stiffness = {});
   std::vector<std::string> force_contributor_names() const;  // in call order
 
   // ---- access
@@ -119,7 +121,8 @@ class DemSystem {
 
   // ---- time stepping
   // Critical time step estimate (time_step.hpp) over bonds and all pairs and wall
-  // contacts within the skin; +inf when nothing can touch. Builds the list if needed.
+  // contacts within the skin and the force contributors' stiffness; +inf when nothing can
+  // touch. Builds the list if needed.
   double critical_time_step();
   void step(double dt);
   void run(std::int64_t steps, double dt);

@@ -157,7 +157,12 @@ double DemSystem::estimate_critical_time_step() const {
       links.push_back({i, -1, rad / rho, c.normal_stiffness, c.shear_stiffness});
     }
   }
-  return dem::critical_time_step(p_, links);
+  std::vector<double> extra;  // the force contributors' stiffness per particle
+  if (contributors_ && contributors_->any_stiffness()) {
+    extra.assign(n, 0.0);
+    contributors_->add_stiffness(p_, extra);
+  }
+  return dem::critical_time_step(p_, links, extra);
 }
 
 double DemSystem::critical_time_step() {

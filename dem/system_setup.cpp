@@ -155,9 +155,13 @@ int DemSystem::add_cylinder_wall(const CylinderWall& w) {
   return static_cast<int>(cylinders_.size()) - 1;
 }
 
-ForceRegistration DemSystem::add_force_contributor(std::string name, ForceContributor contributor, int order) {
+ForceRegistration DemSystem::add_force_contributor(std::string name, ForceContributor contributor, int order,
+                                                   ContributorStiffness stiffness) {
   if (!contributors_) contributors_ = std::make_shared<ForceContributors>();
-  return contributors_->add(std::move(name), std::move(contributor), order);
+  const bool stiff = static_cast<bool>(stiffness);
+  ForceRegistration r = contributors_->add(std::move(name), std::move(contributor), order, std::move(stiffness));
+  if (stiff && list_valid_) dt_critical_ = estimate_critical_time_step();  // counts from now, not from the next build
+  return r;
 }
 
 std::vector<std::string> DemSystem::force_contributor_names() const {

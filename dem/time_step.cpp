@@ -6,7 +6,7 @@
 
 namespace flexmem::dem {
 
-double critical_time_step(const Particles& p, std::span<const SpringLink> links) {
+double critical_time_step(const Particles& p, std::span<const SpringLink> links, std::span<const double> translational) {
   const int n = p.size();
   std::vector<Vec3> kt(n, Vec3::Zero()), kr(n, Vec3::Zero());  // diagonal stiffness per dof
   auto add = [&](int i, const SpringLink& l) {
@@ -18,6 +18,8 @@ double critical_time_step(const Particles& p, std::span<const SpringLink> links)
     add(l.i, l);
     if (l.j >= 0) add(l.j, l);
   }
+  if (!translational.empty())
+    for (int i = 0; i < n; ++i) kt[i] += Vec3::Constant(translational[i]);
   double dt = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
     for (int d = 0; d < 3; ++d) {

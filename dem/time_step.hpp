@@ -19,7 +19,10 @@ struct SpringLink {
 // Per-dof diagonal estimate dt_crit = min over particles and dofs of sqrt(2 m / K_dd)
 // (translation: K_dd = sum kn n_d^2 + kt (1 - n_d^2); rotation: I with sum kt r^2 (1 - n_d^2)).
 // Exact for two equal masses on a spring (2 / sqrt(2 k / m)) and for a uniform chain.
+// `translational` (empty, or one per particle, N/m) is added to each translational K_dd of its
+// particle: terms that are not springs (force contributors, ContributorStiffness).
 // Returns +infinity when no particle has a spring.
-double critical_time_step(const Particles& particles, std::span<const SpringLink> links);
+double critical_time_step(const Particles& particles, std::span<const SpringLink> links,
+                          std::span<const double> translational = {});
 
 }  // namespace flexmem::dem

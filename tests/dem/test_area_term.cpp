@@ -1,6 +1,8 @@
 // The ball membrane's area term (docs/area_term.md): lattice and per-triangle elasticity vs plane
-// stress for any nu, forces = -dE/dx, momentum, energy drift of a bonded cylinder, bad input.
+// stress for any nu, forces = -dE/dx, momentum, energy drift of a bonded cylinder, the time step
+// with area terms, bad input.
 #include <catch2/catch.hpp>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
@@ -35,6 +37,30 @@ Eigen::Matrix3d triangle_elasticity(const TriangleStiffness& K, const std::array
     U.block<3, 1>(3 * k, 2) = 0.5 * (b * e1 + a * e2);
   }
   return U.transpose() * K * U / (area * t);
+}
+
+// The balls of a hex cylinder (radius 0.9 x the ball radius: no contacts) with small random velocities
+// (0.02 m/s per component), energy tracked.
+DemSystem bonded_cylinder(const meshes::HexCylinder& hex, unsigned seed) {
+  DemConfig cfg;
+  cfg.track_energy = true;
+  DemSystem sys = testing::make_system(testing::elastic_law(1e3), 1000.0, cfg);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const auto& x : hex.mesh.nodes) sys.add_particle(x, 0.9 * hex.ball_radius, 0, 0.02 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
+  return sys;
+}
+
+// The membrane's area terms at Poisson ratio nu; their pair-spring shares become the bonds.
+std::vector<AreaTerm> add_area_term_bonds(DemSystem& sys, const meshes::HexCylinder& hex, double nu) {
+  const std::vector<AreaTerm> terms = make_area_terms(hex.mesh.triangles, hex.mesh.nodes, E, nu, t);
+  for (const EdgeSpring& s : edge_springs(terms)) {
+    BondParams bp;
+    bp.normal_stiffness = s.stiffness;
+    const std::array<int, 2> edge[1] = {s.nodes};
+    sys.add_bonds(edge, sys.add_bond_params(bp));
+  }
+  return terms;
 }
 
 }  // namespace
@@ -145,20 +171,8 @@ TEST_CASE("area term: undamped bonded cylinder conserves energy over 1e5 steps a
   spec.ratio = 2.0;  // 6 balls per ring, a few rows: small and fast
   const meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
   for (double nu : {-0.5, 0.49}) {
-    DemConfig cfg;
-    cfg.track_energy = true;
-    DemSystem sys = testing::make_system(testing::elastic_law(1e3), 1000.0, cfg);
-    std::mt19937 rng(17);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (const auto& x : hex.mesh.nodes)
-      sys.add_particle(x, 0.9 * hex.ball_radius, 0, 0.02 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
-    const std::vector<AreaTerm> terms = make_area_terms(hex.mesh.triangles, hex.mesh.nodes, E, nu, t);
-    for (const EdgeSpring& s : edge_springs(terms)) {
-      BondParams bp;
-      bp.normal_stiffness = s.stiffness;
-      const std::array<int, 2> edge[1] = {s.nodes};
-      sys.add_bonds(edge, sys.add_bond_params(bp));
-    }
+    DemSystem sys = bonded_cylinder(hex, 17);
+    const std::vector<AreaTerm> terms = add_area_term_bonds(sys, hex, nu);
     auto registration = sys.add_force_contributor(
         "membrane area term", [&terms](Particles& p, double) { add_area_term_forces(terms, p.position, p.force); });
     auto total = [&] {
@@ -168,8 +182,9 @@ TEST_CASE("area term: undamped bonded cylinder conserves energy over 1e5 steps a
     sys.compute_forces();
     const double e0 = total();
     const Eigen::Vector3d p0 = sys.linear_momentum(), l0 = sys.angular_momentum();
-    // The engine's estimate counts the bonds only; the area terms (nu = 0.49: kA = 0.4 Kn) raise
-    // the highest frequency, so a smaller fraction than the pair-only tests' 0.05.
+    // Registered without its stiffness, the engine's estimate counts the bonds only; the area terms
+    // (nu = 0.49: kA = 0.4 Kn) raise the highest frequency, so a small fraction (the test below
+    // registers the stiffness and runs at the default fraction).
     const double dt = 0.02 * sys.critical_time_step();
     sys.run(100000, dt);
     const double drift = std::abs(total() - e0) / e0;
@@ -180,6 +195,65 @@ TEST_CASE("area term: undamped bonded cylinder conserves energy over 1e5 steps a
     CHECK((sys.linear_momentum() - p0).norm() <= 1e-10 * m * 0.02);
     CHECK((sys.angular_momentum() - l0).norm() <= 1e-10 * m * 0.02 * spec.radius);
   }
+}
+
+TEST_CASE("area term: the engine's time step counts it, and at 0.25 x that estimate an undamped cylinder keeps its energy",
+          "[dem][area_term][time_step]") {
+  meshes::CylinderSpec spec;
+  spec.radius = 4e-3;
+  spec.height = 8e-3;
+  spec.ratio = 2.0;
+  const meshes::HexCylinder hex = meshes::make_hex_cylinder(spec);
+  const double nu = 0.49;  // latex: k_A = 0.4 Kn > 0, the area term stiffens the lattice
+  DemSystem sys = bonded_cylinder(hex, 23);
+  const std::vector<AreaTerm> terms = add_area_term_bonds(sys, hex, nu);
+  const int n = static_cast<int>(hex.mesh.nodes.size());
+  const double dt_bonds = sys.critical_time_step();  // the bonds alone
+  const std::vector<double> node_stiffness = area_term_node_stiffness(terms, n);
+  auto registration = sys.add_force_contributor(
+      "membrane area term", [&terms](Particles& p, double) { add_area_term_forces(terms, p.position, p.force); }, 0,
+      [&node_stiffness](const Particles&, std::vector<double>& k) {
+        for (std::size_t i = 0; i < node_stiffness.size(); ++i) k[i] += node_stiffness[i];
+      });
+  const double dt_estimate = sys.critical_time_step();
+
+  // Independent limit 2 / omega_max of the whole membrane energy (pair springs, couplings and area
+  // terms: the CST's stiffness per triangle, tested above) with the balls' masses.
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+  for (const AreaTerm& term : terms) {
+    const TriangleStiffness Kt = area_term_triangle_stiffness(term, hex.mesh.nodes);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) K.block<3, 3>(3 * term.nodes[a], 3 * term.nodes[b]) += Kt.block<3, 3>(3 * a, 3 * b);
+  }
+  const double m = sys.particles().mass[0];  // every ball has the same radius
+  const double omega_max = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K / m, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
+  const double dt_limit = 2.0 / omega_max;
+  INFO("estimate: bonds only " << dt_bonds << " s, with the area terms " << dt_estimate << " s; limit 2 / omega_max " << dt_limit << " s");
+  CHECK(dt_bonds > dt_limit);      // the bonds alone put the estimate above the limit (by 0.2 % here)
+  CHECK(dt_estimate < dt_bonds);   // the area terms are counted
+  CHECK(dt_estimate <= dt_limit);  // and the estimate stays on the stable side (0.77 x the limit here)
+
+  // Velocity Verlet on a mode omega conserves Q = v^2 + omega^2 x^2 (1 - (omega dt)^2 / 4) exactly, so the
+  // mode's energy (v^2 + omega^2 x^2) / 2 stays within [Q / 2, Q / (2 (1 - a))], a = (omega dt)^2 / 4; for the
+  // sum of modes |E(t) - E(0)| / E(0) <= a / (1 - a) with omega = omega_max: the bound for a linear membrane
+  // (the velocities of 0.02 m/s strain it by ~1e-3, so the nonlinear part is far below it).
+  const double fraction = 0.25;  // the default run.timestep_fraction
+  const double dt = fraction * dt_estimate;
+  const double a = 0.25 * (omega_max * dt) * (omega_max * dt);
+  auto total = [&] {
+    const EnergyBook e = sys.energy();
+    return e.kinetic() + e.contact_spring + e.bond_spring + area_term_energy(terms, sys.particles().position);
+  };
+  sys.compute_forces();
+  const double e0 = total();
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {  // 20 000 steps, ~ a thousand periods of the fastest mode
+    sys.run(100, dt);
+    worst = std::max(worst, std::abs(total() - e0) / e0);
+  }
+  INFO("largest relative energy change " << worst << ", bound a / (1 - a) = " << a / (1.0 - a));
+  CHECK(worst < a / (1.0 - a));
+  CHECK(std::abs(area_term_energy(terms, sys.particles().position)) > 1e-3 * e0);  // the area term did work
 }
 
 TEST_CASE("area term: bad input names the value", "[dem][area_term]") {

@@ -71,7 +71,8 @@ Installation BallMembrane::install() {
       }
       edge_params.push_back(found);
     }
-    for (double k : dem::area_term_node_stiffness(area_terms_, hex.mesh.nodes)) area_node_stiffness = std::max(area_node_stiffness, k);
+    for (double k : dem::area_term_node_stiffness(area_terms_, static_cast<int>(hex.mesh.nodes.size())))
+      area_node_stiffness = std::max(area_node_stiffness, k);
     bond = params.front();
     for (const dem::BondParams& b : params) bond.normal_stiffness = std::max(bond.normal_stiffness, b.normal_stiffness);
   } else {
@@ -223,8 +224,12 @@ double BallMembrane::outward_contact_force() const {
 void BallMembrane::register_area_terms() {
   area_registration_.reset();
   if (area_terms_.empty()) return;
+  area_node_stiffness_ = dem::area_term_node_stiffness(area_terms_, count_);
   area_registration_ = ctx_.dem.add_force_contributor(
-      "membrane area term", [this](dem::Particles& p, double) { dem::add_area_term_forces(area_terms_, p.position, p.force, first_); });
+      "membrane area term", [this](dem::Particles& p, double) { dem::add_area_term_forces(area_terms_, p.position, p.force, first_); },
+      0, [this](const dem::Particles&, std::vector<double>& k) {
+        for (int n = 0; n < count_; ++n) k[first_ + n] += area_node_stiffness_[n];
+      });
 }
 
 // One row per triangle: nodes, rest lengths, rest area, edge shares, area stiffness, couplings.

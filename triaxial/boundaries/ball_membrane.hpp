@@ -46,6 +46,7 @@ class BallMembrane final : public MembraneBoundary {
   int first_ = -1, count_ = 0;  // membrane node k is particle first_ + k
   double membrane_radius_ = 0.0, ball_radius_ = 0.0;  // m, R and r of the installed mesh
   std::vector<dem::AreaTerm> area_terms_;             // membrane-local node ids; empty: pair bonds only
+  std::vector<double> area_node_stiffness_;           // N/m per node, the area terms' share of the time-step estimate
   dem::ForceRegistration area_registration_;
 };
 
