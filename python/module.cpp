@@ -1,9 +1,10 @@
-// The Python module `flexmem`: cases, triaxial/compare/verification runs and run folders
-// (README.md, "Python"). Library errors arrive as flexmem.Error (a RuntimeError).
+// The compiled part of the Python module `flexmem` (python/flexmem/__init__.py imports it): cases,
+// triaxial/compare/verification runs and run folders (README.md, "Python"). Library errors arrive as
+// flexmem.Error (a RuntimeError).
 #include "core/error.hpp"
 #include "python/bindings.hpp"
 
-PYBIND11_MODULE(flexmem, m) {
+PYBIND11_MODULE(_flexmem, m) {
   namespace py = pybind11;
   m.doc() = "flexmem: DEM triaxial tests with a flexible membrane (bonded-ball, FEM or rigid lateral boundary)";
   m.attr("__version__") = FLEXMEM_VERSION;

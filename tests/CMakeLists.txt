@@ -53,7 +53,7 @@ if(FLEXMEM_PYTHON)
     message(STATUS "flexmem: the Python tests are not registered in a sanitizer build (an uninstrumented "
                    "python3 cannot host the ASan runtime without LD_PRELOAD); the module is still built")
   else()
-    set(python_env "PYTHONPATH=$<TARGET_FILE_DIR:flexmem_python>" "FLEXMEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    set(python_env "PYTHONPATH=$<TARGET_FILE_DIR:flexmem_python>/.." "FLEXMEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                    "PYTHONDONTWRITEBYTECODE=1" "MPLBACKEND=Agg")
     file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
     foreach(file ${python_tests})
