@@ -39,8 +39,10 @@ Verdict positive(const MeanError& d) {
 
 std::string pm(const MeanError& m, double scale, const char* format) {
   std::string s = html::number(scale * m.mean, format);
-  if (m.n >= 2) s += " ± " + html::number(scale * m.standard_error, format);
-  return s;
+  if (m.n < 2) return s;
+  std::string se = html::number(scale * m.standard_error, format);
+  if (!se.empty() && se.front() == '+') se.erase(0, 1);  // a signed format signs the mean only
+  return s + " ± " + se;
 }
 
 struct Claim {
@@ -114,7 +116,8 @@ std::string claims_section(const SectionContext& c) {
 
   std::string body = "<p>Verdicts: <b>holds</b> or <b>does not hold</b> when the ensemble difference is clear of "
                      "the threshold by twice its standard error; <b>open</b> otherwise, and always with a single seed.</p>\n"
-                     "<table>\n<tr><th>figure</th><th>claim</th><th>numbers (mean ± standard error)</th><th>verdict</th></tr>\n";
+                     "<table>\n<tr><th>figure</th><th class=\"text\">claim</th><th class=\"text\">numbers (mean ± standard error)</th>"
+                     "<th>verdict</th></tr>\n";
   for (const Claim& k : claims)
     body += "<tr><td>" + html::escape(k.figure) + "</td><td class=\"text\">" + html::escape(k.claim) + "</td><td class=\"text\">" + html::escape(k.numbers) +
             "</td><td class=\"" + k.verdict.css + "\">" + k.verdict.word + "</td></tr>\n";

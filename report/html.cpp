@@ -77,7 +77,7 @@ std::string page(const std::string& title, const std::string& subtitle, const st
       "</title>\n<style>\n"
       "body{font-family:sans-serif;max-width:70em;margin:2em auto;padding:0 1em;line-height:1.4;color:#222}\n"
       "table{border-collapse:collapse;margin:0.8em 0}td,th{border:1px solid #bbb;padding:0.2em 0.6em;text-align:right}\n"
-      "th{background:#eee}td:first-child{text-align:left;white-space:nowrap}td.text{text-align:left}\n"
+      "th{background:#eee}td:first-child{text-align:left;white-space:nowrap}td.text,th.text{text-align:left}\n"
       "figure{margin:1em 1em 1em 0;display:inline-block;vertical-align:top;width:640px;max-width:100%}figure img{width:100%}\n"
       "figure.wide{width:100%}figcaption{font-size:0.85em;color:#444}\n"
       "pre.command{background:#f4f4f4;padding:0.4em;white-space:pre-wrap;overflow-wrap:anywhere}\n"
