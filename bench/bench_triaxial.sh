@@ -50,13 +50,16 @@ if [ -n "$BASE" ]; then
 fi
 
 # A case file of each tree (its own cases/T1-*.toml, so each binary reads keys it knows) with
-# the final strain replaced, snapshots at 0 and the end only, and no mid-stage checkpoints.
+# the final strain replaced, snapshots at 0 and the end only, and no mid-stage checkpoints; a
+# `base = "FILE"` line points to the tree's cases/ folder (the copy lives elsewhere).
 make_case() {  # tree boundary -> path
   local src=$1/cases/T1-$2.toml dst=$WORK/$3-T1-$2.toml
-  awk -v s="$STRAIN" '
+  awk -v s="$STRAIN" -v cases="$1/cases" '
+    /^base *= *"/ && !section { sub(/"/, "\"" cases "/") }
     /^\[/ { section = $0 }
-    section == "[test]" && /^final_axial_strain/ { print "final_axial_strain = " s; done = 1; next }
+    section == "[test]" && /^final_axial_strain/ { next }
     { print }
+    $0 == "[test]" { print "final_axial_strain = " s; done = 1 }
     END { if (!done) { print "[test]"; print "final_axial_strain = " s } }' "$src" > "$dst"
   grep -q '^\[output\]' "$dst" || printf '\n[output]\n' >> "$dst"
   sed -i "/^\[output\]/a checkpoint_interval = 0\nsnapshot_strains = [0, $STRAIN]" "$dst"
