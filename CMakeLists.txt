@@ -36,7 +36,7 @@ if(FLEXMEM_SANITIZE)
 endif()
 
 # One library per folder; dependencies point one way (docs/architecture.md):
-#   apps -> {report, bench}; {report, python} -> {triaxial, verification} -> {coupling, io} -> {dem, fem} -> {meshes, linalg} -> core
+#   {apps, python} -> report, apps -> bench; report -> {triaxial, verification} -> {coupling, io} -> {dem, fem} -> {meshes, linalg} -> core
 add_subdirectory(core)
 add_subdirectory(meshes)
 add_subdirectory(linalg)

@@ -7,7 +7,7 @@ file(GLOB FLEXMEM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 pybind11_add_module(flexmem_python MODULE NO_EXTRAS ${FLEXMEM_PYTHON_SOURCES})
 set(FLEXMEM_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/flexmem)
 set_target_properties(flexmem_python PROPERTIES OUTPUT_NAME _flexmem LIBRARY_OUTPUT_DIRECTORY ${FLEXMEM_PYTHON_PACKAGE_DIR})
-target_link_libraries(flexmem_python PRIVATE flexmem_triaxial flexmem_verification)
+target_link_libraries(flexmem_python PRIVATE flexmem_report flexmem_triaxial flexmem_verification)
 target_compile_definitions(flexmem_python PRIVATE FLEXMEM_VERSION="${PROJECT_VERSION}"
                            FLEXMEM_BUILD_EXECUTABLE="$<TARGET_FILE:flexmem>"
                            FLEXMEM_INSTALLED_EXECUTABLE="${CMAKE_INSTALL_FULL_BINDIR}/flexmem")

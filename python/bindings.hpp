@@ -2,8 +2,11 @@
 // The parts of the Python module, one concern per file; module.cpp puts them together.
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace flexmem::python {
 
@@ -14,6 +17,13 @@ void bind_runs(py::module_& m);          // run_binding.cpp: run_triaxial, resum
 void bind_run_folder(py::module_& m);    // run_folder.cpp: read_run
 void bind_verification(py::module_& m);  // verification_binding.cpp: verify, convergence
 void bind_studies(py::module_& m);       // study_binding.cpp: compare_ensemble, sweep, stiffness
+void bind_report(py::module_& m);        // report_binding.cpp: report
+
+// The flexmem program that ensemble, sweep and report jobs run: $FLEXMEM_EXECUTABLE, else the one
+// built beside this module, else the installed one (study_binding.cpp).
+std::filesystem::path cli_executable();
+// "1-8", "1,3" or [1, 3] -> the seeds of flexmem compare --seeds; ValueError / TypeError otherwise.
+std::vector<std::int64_t> seed_list(const py::handle& seeds);
 
 // Runs `work` with the GIL released and SIGINT/SIGTERM caught (triaxial/stop_signal.hpp): a run
 // stopped by Ctrl-C has written its checkpoint and returns; then KeyboardInterrupt is raised with

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_flexmem, m) {
   flexmem::python::bind_run_folder(m);
   flexmem::python::bind_verification(m);
   flexmem::python::bind_studies(m);
+  flexmem::python::bind_report(m);
 }

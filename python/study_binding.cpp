@@ -35,8 +35,8 @@ auto checked(F&& f) {
   }
 }
 
-// The flexmem program the ensemble and the workflow jobs run: $FLEXMEM_EXECUTABLE, else the one
-// built beside this module, else the installed one.
+}  // namespace
+
 fs::path cli_executable() {
   if (const char* env = std::getenv("FLEXMEM_EXECUTABLE"); env && *env) {
     if (!fs::is_regular_file(env)) throw py::value_error(std::string("FLEXMEM_EXECUTABLE = '") + env + "' is not a file");
@@ -48,7 +48,6 @@ fs::path cli_executable() {
               FLEXMEM_INSTALLED_EXECUTABLE + "; set FLEXMEM_EXECUTABLE to its path");
 }
 
-// "1-8", "1,3" or [1, 3] -> the seed list flexmem compare --seeds takes.
 std::vector<std::int64_t> seed_list(const py::handle& seeds) {
   if (py::isinstance<py::str>(seeds)) return checked([&] { return triaxial::parse_seed_list(seeds.cast<std::string>()); });
   if (!py::isinstance<py::iterable>(seeds)) throw py::type_error("seeds must be a text like \"1-8\" or a list of integers");
@@ -61,6 +60,8 @@ std::vector<std::int64_t> seed_list(const py::handle& seeds) {
   if (text.empty()) throw py::value_error("seeds is empty");
   return checked([&] { return triaxial::parse_seed_list(text); });
 }
+
+namespace {
 
 // A Python value as the TOML text --set and --vary take.
 std::string toml_text(const py::handle& v) {

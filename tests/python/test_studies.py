@@ -75,3 +75,15 @@ def test_sweep_writes_one_job_per_value_and_seed(tmp_path):
     with pytest.raises(ValueError, match="membrane.thickness"):
         flexmem.sweep(None, tmp_path / "bad", vary={"membrane.thickness": [-1.0]})
     assert not (tmp_path / "bad").exists()
+
+
+def test_report_refuses_bad_arguments_before_writing(tmp_path):
+    # The report itself is checked by the command-line test (tests/apps/test_cli_report.cpp); here
+    # only that the Python call checks its arguments before it starts anything.
+    with pytest.raises(ValueError, match="threads = 0"):
+        flexmem.report(tmp_path / "r", quick=True, threads=0)
+    with pytest.raises(ValueError, match="jobs = -1"):
+        flexmem.report(tmp_path / "r", quick=True, jobs=-1)
+    with pytest.raises(ValueError, match="2-1"):
+        flexmem.report(tmp_path / "r", quick=True, seeds="2-1")
+    assert not (tmp_path / "r").exists()
