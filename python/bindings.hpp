@@ -2,6 +2,8 @@
 // The parts of the Python module, one concern per file; module.cpp puts them together.
 #include <pybind11/pybind11.h>
 
+#include "core/error.hpp"
+
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -24,6 +26,16 @@ void bind_report(py::module_& m);        // report_binding.cpp: report
 std::filesystem::path cli_executable();
 // "1-8", "1,3" or [1, 3] -> the seeds of flexmem compare --seeds; ValueError / TypeError otherwise.
 std::vector<std::int64_t> seed_list(const py::handle& seeds);
+
+// Calls f, turning a library error (flexmem::Error: a bad key, value, seed list) into ValueError.
+template <class F>
+auto as_value_error(F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    throw py::value_error(e.what());
+  }
+}
 
 // Runs `work` with the GIL released and SIGINT/SIGTERM caught (triaxial/stop_signal.hpp): a run
 // stopped by Ctrl-C has written its checkpoint and returns; then KeyboardInterrupt is raised with

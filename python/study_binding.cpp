@@ -25,16 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Library errors in the arguments (bad seeds, keys, values) arrive as ValueError, like Case's.
-template <class F>
-auto checked(F&& f) {
-  try {
-    return f();
-  } catch (const Error& e) {
-    throw py::value_error(e.what());
-  }
-}
-
 }  // namespace
 
 fs::path cli_executable() {
@@ -49,7 +39,7 @@ fs::path cli_executable() {
 }
 
 std::vector<std::int64_t> seed_list(const py::handle& seeds) {
-  if (py::isinstance<py::str>(seeds)) return checked([&] { return triaxial::parse_seed_list(seeds.cast<std::string>()); });
+  if (py::isinstance<py::str>(seeds)) return as_value_error([&] { return triaxial::parse_seed_list(seeds.cast<std::string>()); });
   if (!py::isinstance<py::iterable>(seeds)) throw py::type_error("seeds must be a text like \"1-8\" or a list of integers");
   std::string text;
   for (py::handle s : seeds) {
@@ -58,7 +48,7 @@ std::vector<std::int64_t> seed_list(const py::handle& seeds) {
     text += (text.empty() ? "" : ",") + std::to_string(s.cast<std::int64_t>());
   }
   if (text.empty()) throw py::value_error("seeds is empty");
-  return checked([&] { return triaxial::parse_seed_list(text); });
+  return as_value_error([&] { return triaxial::parse_seed_list(text); });
 }
 
 namespace {
@@ -97,10 +87,7 @@ py::dict compare_ensemble(const triaxial::TriaxialCase& c, const fs::path& out, 
   o.plot = plot;
   o.quiet = quiet;
   o.executable = cli_executable();
-  checked([&] {
-    triaxial::validate(c);
-    return 0;
-  });
+  as_value_error([&] { triaxial::validate(c); });
   triaxial::CompareEnsembleResult r;
   run_interruptible([&] { r = triaxial::run_compare_ensemble(c, o); },
                     "call flexmem.compare_ensemble with the same arguments again: finished seeds are reused");
@@ -133,7 +120,7 @@ py::list sweep(const std::optional<fs::path>& case_file, const fs::path& out, co
     for (const auto& [key, value] : *set) o.set.push_back(key.cast<std::string>() + "=" + toml_text(value));
   if (seeds && !seeds->is_none()) o.seeds = seed_list(*seeds);
   o.executable = cli_executable();
-  const std::vector<triaxial::SweepRun> runs = checked([&] { return triaxial::write_sweep_workflow(o); });
+  const std::vector<triaxial::SweepRun> runs = as_value_error([&] { return triaxial::write_sweep_workflow(o); });
   py::list rows;
   for (const triaxial::SweepRun& r : runs) {
     py::dict d;
@@ -146,10 +133,7 @@ py::list sweep(const std::optional<fs::path>& case_file, const fs::path& out, co
 }
 
 py::dict stiffness(double young_modulus, double poisson, double thickness) {
-  checked([&] {
-    dem::membrane_lame(young_modulus, poisson, thickness);  // E > 0, t > 0, -1 < nu < 0.5
-    return 0;
-  });
+  as_value_error([&] { dem::membrane_lame(young_modulus, poisson, thickness); });  // E > 0, t > 0, -1 < nu < 0.5
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const bool pair_only = poisson <= 1.0 / 3.0;  // Eq. 25 gives Ks < 0 above 1/3
   py::dict d;

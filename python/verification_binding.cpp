@@ -34,15 +34,6 @@ std::string shown(py::handle value) {
 }
 bool is_number(py::handle v) { return !PyBool_Check(v.ptr()) && (PyFloat_Check(v.ptr()) || PyIndex_Check(v.ptr())); }
 
-template <class F>
-auto as_value_error(F&& f) {
-  try {
-    return f();
-  } catch (const Error& e) {
-    throw py::value_error(e.what());
-  }
-}
-
 // Applies the keyword arguments of `kwargs` not in `skip`; TypeError for unknown names and wrong types.
 void apply(VerificationOptions& o, const py::kwargs& kwargs, const std::string& command) {
   std::map<std::string, double*> numbers = {
