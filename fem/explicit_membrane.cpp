@@ -52,6 +52,26 @@ ExplicitMembrane::ExplicitMembrane(const meshes::SurfaceMesh& mesh, const Explic
     for (int k = 0; k < 3; ++k) node_entry_[fill[triangles_[e][k]]++] = static_cast<int>(3 * e + k);
   element_force_.resize(triangles_.size());
   element_energy_.resize(triangles_.size());
+  if (params.bending) {
+    const Eigen::Matrix3d D = bending_rigidity_matrix(params.material);
+    const double E = params.material.youngs_modulus, nu = params.material.poisson_ratio, t = params.material.thickness;
+    j_.assign(n, 0.0);
+    bending_.reserve(triangles_.size());
+    for (std::size_t e = 0; e < triangles_.size(); ++e) {
+      const std::array<Eigen::Vector3d, 3> X{x_[triangles_[e][0]], x_[triangles_[e][1]], x_[triangles_[e][2]]};
+      bending_.push_back(make_corotated_dkt(X[0], X[1], X[2], D));
+      const double nodal = params.density * t * elements_[e].reference_area / 3.0;
+      const double inertia = dkt_rotary_inertia(bending_.back(), nodal, t, svk_critical_time_step(X, E, nu, params.density));
+      bending_step_.push_back(dkt_critical_time_step(bending_.back(), nodal, inertia));
+      for (int v : triangles_[e]) j_[v] += params.mass_scaling * inertia;
+    }
+    q_.assign(n, Eigen::Quaterniond::Identity());
+    w_.assign(n, Eigen::Vector3d::Zero());
+    mom_.assign(n, Eigen::Vector3d::Zero());
+    external_moment_.assign(n, Eigen::Vector3d::Zero());
+    rotation_held_.assign(n, 0);
+    element_moment_.resize(triangles_.size());
+  }
 }
 
 // Small meshes run serially: forking threads costs more than it saves (results are the same).
@@ -69,7 +89,15 @@ void ExplicitMembrane::prescribe_velocity(int node, const Eigen::Vector3d& veloc
 
 void ExplicitMembrane::release(int node) { is_prescribed_.at(node) = {false, false, false}; }
 
-ExplicitMembraneState ExplicitMembrane::state() const { return {x_, v_, f_, prescribed_, is_prescribed_}; }
+void ExplicitMembrane::hold_rotation(int node, bool held) {
+  if (!params_.bending) throw Error("FEM membrane: hold_rotation needs bending (the nodes have no rotations without it)");
+  rotation_held_.at(node) = held ? 1 : 0;
+  if (held) w_[node].setZero();
+}
+
+ExplicitMembraneState ExplicitMembrane::state() const {
+  return {x_, v_, f_, prescribed_, is_prescribed_, q_, w_, mom_, rotation_held_};
+}
 
 void ExplicitMembrane::set_state(const ExplicitMembraneState& s) {
   const std::size_t n = x_.size();
@@ -79,11 +107,22 @@ void ExplicitMembrane::set_state(const ExplicitMembraneState& s) {
     msg << "FEM membrane state has " << s.position.size() << " nodes, the mesh " << n;
     throw Error(msg.str());
   }
+  const std::size_t r = params_.bending ? n : 0;
+  if (s.rotation.size() != r || s.spin.size() != r || s.moment.size() != r || s.rotation_held.size() != r) {
+    std::ostringstream msg;
+    msg << "FEM membrane state has " << s.rotation.size() << " nodal rotations, the membrane (bending "
+        << (params_.bending ? "on" : "off") << ") " << r;
+    throw Error(msg.str());
+  }
   x_ = s.position;
   v_ = s.velocity;
   f_ = s.force;
   prescribed_ = s.prescribed_velocity;
   is_prescribed_ = s.prescribed;
+  q_ = s.rotation;
+  w_ = s.spin;
+  mom_ = s.moment;
+  rotation_held_ = s.rotation_held;
 }
 
 void ExplicitMembrane::begin_step(double dt) {
@@ -93,6 +132,14 @@ void ExplicitMembrane::begin_step(double dt) {
       if (is_prescribed_[i][a]) v_[i][a] = prescribed_[i][a];
     x_[i] += dt * v_[i];
     external_[i].setZero();
+  }
+  // Rotations: the same half kick of the spins (spherical rotary inertia, so no gyroscopic term),
+  // then R <- exp(dt [w]) R.
+  for (std::size_t i = 0; i < q_.size(); ++i) {
+    if (rotation_held_[i]) w_[i].setZero();
+    else if (j_[i] > 0.0) w_[i] += 0.5 * dt * (mom_[i] - params_.damping_rate * j_[i] * w_[i]) / j_[i];
+    q_[i] = (rotation_quaternion(dt * w_[i]) * q_[i]).normalized();
+    external_moment_[i].setZero();
   }
 }
 
@@ -109,6 +156,12 @@ double ExplicitMembrane::compute_forces() {
       const SvkResponse r = svk_response(elements_[e], elasticity_, params_.material.thickness, {x_[t[0]], x_[t[1]], x_[t[2]]});
       element_force_[e] = r.force;
       element_energy_[e] = r.energy;
+      if (params_.bending) {
+        const BendingResponse b = corotated_dkt_response(bending_[e], {x_[t[0]], x_[t[1]], x_[t[2]]}, {q_[t[0]], q_[t[1]], q_[t[2]]});
+        for (int k = 0; k < 3; ++k) element_force_[e][k] += b.force[k];
+        element_moment_[e] = b.moment;
+        element_energy_[e] += b.energy;
+      }
     }
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
@@ -119,6 +172,15 @@ double ExplicitMembrane::compute_forces() {
         for (int a = 0; a < 3; ++a)
           if (v_[i][a] != 0.0) f[a] -= std::copysign(alpha * std::abs(f[a]), v_[i][a]);  // oppose the motion
       f_[i] = f;
+      if (params_.bending) {
+        Eigen::Vector3d m = Eigen::Vector3d::Zero();
+        for (int q = node_row_[i]; q < node_row_[i + 1]; ++q) m += element_moment_[node_entry_[q] / 3][node_entry_[q] % 3];
+        m += external_moment_[i];
+        if (alpha > 0.0)
+          for (int a = 0; a < 3; ++a)
+            if (w_[i][a] != 0.0) m[a] -= std::copysign(alpha * std::abs(m[a]), w_[i][a]);
+        mom_[i] = m;
+      }
     }
   }
   double energy = 0.0;
@@ -135,6 +197,10 @@ void ExplicitMembrane::end_step(double dt) {
     for (int k = 0; k < 3; ++k)
       if (is_prescribed_[i][k]) v_[i][k] = prescribed_[i][k];
   }
+  for (std::size_t i = 0; i < q_.size(); ++i) {
+    if (rotation_held_[i]) w_[i].setZero();
+    else if (j_[i] > 0.0) w_[i] = (w_[i] + 0.5 * dt * mom_[i] / j_[i]) / (1.0 + a);
+  }
 }
 
 double ExplicitMembrane::critical_time_step() const {
@@ -143,12 +209,14 @@ double ExplicitMembrane::critical_time_step() const {
     dt = std::min(dt, svk_critical_time_step({x_[t[0]], x_[t[1]], x_[t[2]]}, params_.material.youngs_modulus,
                                              params_.material.poisson_ratio, params_.density));
   }
+  for (double b : bending_step_) dt = std::min(dt, b);  // reference shape: the DKT stiffness is the reference one
   return dt * std::sqrt(params_.mass_scaling);
 }
 
 double ExplicitMembrane::kinetic_energy() const {
   double k = 0.0;
   for (std::size_t i = 0; i < x_.size(); ++i) k += 0.5 * m_[i] * v_[i].squaredNorm();
+  for (std::size_t i = 0; i < q_.size(); ++i) k += 0.5 * j_[i] * w_[i].squaredNorm();
   return k;
 }
 

@@ -20,8 +20,10 @@
 #include <vector>
 
 #include "dem/membrane_stiffness.hpp"
+#include "fem/dkt.hpp"
 #include "fem/explicit_membrane.hpp"
 #include "fem/membrane_material.hpp"
+#include "fem/triangle_frame.hpp"
 #include "fem/membrane_svk.hpp"
 #include "tests/support/dem_engine_fixtures.hpp"
 #include "tests/support/flat_meshes.hpp"
@@ -375,4 +377,81 @@ TEST_CASE("stability: FEM membrane (SVK triangles, lumped mass), against M^-1 K"
   CHECK(f0 == Approx(exact).epsilon(0.01));
   CHECK(default_fraction() * margin < f0);
   WARN("SVK membrane onset: " << f0 << " (2 / omega_max = " << exact << ") x the estimate");
+}
+
+TEST_CASE("stability: FEM membrane with DKT bending (nodal rotations, rotary inertia), against M^-1 K",
+          "[triaxial][time_step][stability]") {
+  // Flat 6 x 6 lattice (spacing 2 mm), T1 membrane, undamped, random velocities and in-plane spins.
+  // t = 0.3 mm: the rotary inertia keeps bending off the step (the SVK estimate sets it);
+  // t = 3 mm (t > h): the plate's transverse modes are the fastest and the DKT bound sets it.
+  const meshes::SurfaceMesh mesh = flexmem::testing::flat_lattice(6, 6, 2e-3);
+  for (double thickness : {3e-4, 3e-3}) {
+    fem::ExplicitMembraneParams params;
+    params.density = 2000.0;
+    params.material.thickness = thickness;
+    params.bending = true;
+    auto grows = [&](double f) {
+      fem::ExplicitMembrane mem(mesh, params);
+      for (std::size_t k = 0; k < mem.velocities().size(); ++k) {
+        mem.velocities()[k] = 1e-6 * Eigen::Vector3d(noise(5 * k), noise(5 * k + 1), noise(5 * k + 2));
+        mem.spins()[k] = 1e-3 * Eigen::Vector3d(noise(5 * k + 3), noise(5 * k + 4), 0.0);
+      }
+      const double dt = f * mem.critical_time_step();
+      const double e0 = mem.kinetic_energy();
+      mem.compute_forces();
+      for (int k = 0; k < 4000; ++k) {
+        mem.begin_step(dt);
+        const double strain = mem.compute_forces();
+        mem.end_step(dt);
+        if (!(mem.kinetic_energy() + strain < 1e4 * e0)) return true;
+      }
+      return false;
+    };
+    // Independent limit: SVK tangent plus the DKT stiffness (w = u_z, theta_x, theta_y in the element
+    // axes) assembled on 6 dofs per node, lumped masses rho t A / 3 and the membrane's rotary inertias.
+    const fem::ExplicitMembrane mem(mesh, params);
+    const int n = static_cast<int>(mesh.nodes.size()), dofs = 6 * n;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(dofs, dofs);
+    const Eigen::Matrix3d C = fem::plane_stress_matrix(params.material.youngs_modulus, params.material.poisson_ratio);
+    const Eigen::Matrix3d D = fem::bending_rigidity_matrix(params.material);
+    Eigen::VectorXd mass = Eigen::VectorXd::Zero(dofs);
+    for (const auto& t : mesh.triangles) {
+      const std::array<Eigen::Vector3d, 3> x{mesh.nodes[t[0]], mesh.nodes[t[1]], mesh.nodes[t[2]]};
+      const fem::SvkTriangle e = fem::make_svk_triangle(x[0], x[1], x[2]);
+      const auto Ke = fem::svk_tangent(e, C, params.material.thickness, x);
+      const fem::TriangleFrame frame = fem::make_triangle_frame(x[0], x[1], x[2]);
+      const auto Kb = fem::dkt_stiffness(frame.xy, D);
+      Eigen::Matrix<double, 9, 18> T = Eigen::Matrix<double, 9, 18>::Zero();  // element (w, th_x, th_y) from node (u, theta)
+      for (int a = 0; a < 3; ++a) {
+        T.block<1, 3>(3 * a, 6 * a) = frame.axes.row(2);
+        T.block<2, 3>(3 * a + 1, 6 * a + 3) = frame.axes.topRows<2>();
+      }
+      const Eigen::Matrix<double, 18, 18> Kbn = T.transpose() * Kb * T;
+      for (int a = 0; a < 3; ++a) {
+        for (int d = 0; d < 3; ++d) mass[6 * t[a] + d] += params.density * params.material.thickness * e.reference_area / 3.0;
+        for (int b = 0; b < 3; ++b) {
+          K.block<3, 3>(6 * t[a], 6 * t[b]) += Ke.block<3, 3>(3 * a, 3 * b);
+          K.block<6, 6>(6 * t[a], 6 * t[b]) += Kbn.block<6, 6>(6 * a, 6 * b);
+        }
+      }
+    }
+    for (int i = 0; i < n; ++i) mass.segment<3>(6 * i + 3).setConstant(mem.rotary_inertias()[i]);
+    const Eigen::VectorXd s = mass.cwiseSqrt().cwiseInverse();
+    const double lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s.asDiagonal() * K * s.asDiagonal(), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+    const double exact = 2.0 / std::sqrt(lambda) / mem.critical_time_step();
+    fem::ExplicitMembraneParams membrane_only = params;
+    membrane_only.bending = false;
+    const double svk_step = fem::ExplicitMembrane(mesh, membrane_only).critical_time_step();
+    const double f0 = onset(grows, 0.2, 3.0);
+    CHECK(f0 == Approx(exact).epsilon(0.01));
+    CHECK(default_fraction() * margin < f0);
+    if (thickness < 1e-3) {
+      CHECK(mem.critical_time_step() == svk_step);  // bending does not cut the step
+    } else {
+      CHECK(mem.critical_time_step() < 0.6 * svk_step);  // ... and sets it when it binds,
+      CHECK(f0 >= 1.0);  // as an element-eigenvalue bound it is on the safe side of the assembled limit
+    }
+    WARN("SVK + DKT membrane, t " << thickness << " m: onset " << f0 << " (2 / omega_max = " << exact
+                                  << ") x the estimate, which is " << mem.critical_time_step() / svk_step << " x the SVK estimate");
+  }
 }

@@ -124,3 +124,67 @@ TEST_CASE("explicit membrane: open cylinder inflated to 20 % hoop strain follows
   for (int v : g.bottom_ring) height -= m.positions()[v].z() / g.bottom_ring.size();
   CHECK(height / g.height == Approx(lambda_z).epsilon(2e-3));
 }
+
+TEST_CASE("explicit membrane with bending: relaxed clamped cylinder under pressure equals the static CST + DKT shell",
+          "[coupling][explicit][bending]") {
+  // Both end rings clamped (translations and rotations), internal follower pressure. The static
+  // shell (CHOLMOD, 5 dofs per node) on the same hex mesh is the independent answer; it is checked
+  // against the thin-shell closed form in test_load_cases. p = 1 Pa keeps the hoop strain at 7e-5,
+  // so SVK's geometric nonlinearity and the follower load stay < 1e-4 of the answer.
+  verification::VerificationCase c;
+  c.load = verification::VerificationLoad::clamped_pressure;
+  c.model = verification::MembraneModel::shell;
+#ifdef FLEXMEM_SANITIZED_BUILD
+  c.cylinder.ratio = 12.0;
+#else
+  c.cylinder.ratio = 20.0;  // node spacing 2.5 mm against the layer length 1 / beta = 2.1 mm
+#endif
+  c.cylinder.height = 0.03;  // long against 1 / beta: the two boundary layers do not meet
+  c.pressure = 1.0;
+  const verification::VerificationResult reference = verification::run_verification(c);
+  const auto g = meshes::measure_cylinder(reference.mesh, "test mesh");
+  fem::ExplicitMembraneParams p;
+  p.material = {c.youngs, c.poisson, c.thickness};
+  p.density = 1000.0;
+  p.bending = true;
+  p.damping_rate = 2000.0;  // decay rate alpha / 2 for every mode above omega = alpha / 2 (hoop: c / R ~ 1400 rad/s)
+  fem::ExplicitMembrane m(reference.mesh, p);
+  for (const auto* ring : {&g.bottom_ring, &g.top_ring})
+    for (int v : *ring) {
+      m.prescribe_velocity(v, Vector3d::Zero());
+      m.hold_rotation(v);
+    }
+  const double dt = 0.5 * m.critical_time_step();
+  auto profile = [&] {
+    std::vector<Vector3d> u(m.positions().size());
+    for (std::size_t k = 0; k < u.size(); ++k) u[k] = m.positions()[k] - reference.mesh.nodes[k];
+    return meshes::ring_profile(reference.mesh, g, u);
+  };
+  const int steps = 3000;
+  for (int step = 0; step < steps; ++step) {
+    m.begin_step(dt);
+    const auto f = dem::membrane_pressure_forces(m.triangles(), m.positions(), -c.pressure);
+    for (std::size_t k = 0; k < f.size(); ++k) m.external_force()[k] += f[k];
+    m.compute_forces();
+    m.end_step(dt);
+  }
+  const meshes::RingProfile relaxed = profile();
+  const meshes::RingProfile& shell = reference.profile;
+  REQUIRE(relaxed.z.size() == shell.z.size());
+  const double mid = g.bottom_z + 0.5 * g.height;
+  std::size_t nearest = 0, peak = 0, shell_peak = 0;
+  for (std::size_t k = 0; k < shell.z.size(); ++k) {
+    if (std::abs(shell.z[k] - mid) < std::abs(shell.z[nearest] - mid)) nearest = k;
+    if (shell.z[k] < mid && relaxed.u_r[k] > relaxed.u_r[peak]) peak = k;
+    if (shell.z[k] < mid && shell.u_r[k] > shell.u_r[shell_peak]) shell_peak = k;
+  }
+  WARN("clamped cylinder, " << reference.nodes << " nodes, " << steps << " steps of " << dt << " s: mid-height "
+                            << relaxed.u_r[nearest] << " vs shell " << shell.u_r[nearest] << " m ("
+                            << 100.0 * (relaxed.u_r[nearest] / shell.u_r[nearest] - 1.0) << " %), peak at z "
+                            << shell.z[peak] - g.bottom_z << " m " << relaxed.u_r[peak] << " vs " << shell.u_r[shell_peak] << " ("
+                            << 100.0 * (relaxed.u_r[peak] / shell.u_r[shell_peak] - 1.0) << " %)");
+  CHECK(peak == shell_peak);
+  CHECK(shell.u_r[shell_peak] > 1.01 * shell.u_r[nearest]);  // the bending layer's overshoot is resolved
+  CHECK(relaxed.u_r[nearest] == Approx(shell.u_r[nearest]).epsilon(5e-3));
+  CHECK(relaxed.u_r[peak] == Approx(shell.u_r[shell_peak]).epsilon(5e-3));
+}
