@@ -151,6 +151,8 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.membrane.pressure_surface; }, {"contact", "nodes"});
   add("membrane.placement", "", {}, "installation: handover = touching the outermost particle (no pre-load), free under pressure while the cylinder servo hands its load over; gap = fixed at R_wall + gap r (ball) / R_wall + t/2 (fem), cylinder removed",
       [](TriaxialCase& c) { return &c.membrane.placement; }, {"handover", "gap"});
+  add("membrane.bending", "", {}, "FEM membrane only: DKT plate bending (stiffness E t^3 / 12 (1 - nu^2)) with nodal rotations, the explicit counterpart of the static CST + DKT shell (docs/explicit_bending.md); false = membrane forces only",
+      [](TriaxialCase& c) { return &c.membrane.bending; });
   // [settle]
   add("settle.unbalanced_force_ratio", "-", open_closed(0, 1), "a settle stage ends when the unbalanced force ratio is below this",
       [](TriaxialCase& c) { return &c.settle.unbalanced_force_ratio; });
@@ -375,6 +377,10 @@ void validate(const TriaxialCase& c) {
   if (c.test.boundary != "ball" && c.membrane.area_term == "on") {
     fail(c, "membrane.area_term", "membrane.area_term = \"on\" with test.boundary = \"" + c.test.boundary +
                                       "\": only the ball membrane takes an area term; use \"auto\" or \"off\"");
+  }
+  if (c.membrane.bending && c.test.boundary != "fem") {
+    fail(c, "membrane.bending", "membrane.bending = true with test.boundary = \"" + c.test.boundary +
+                                    "\": only the FEM membrane has plate bending; set test.boundary = \"fem\" or membrane.bending = false");
   }
   if (c.test.boundary == "ball") {
     bool area_term = false;

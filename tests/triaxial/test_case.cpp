@@ -92,6 +92,13 @@ TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]")
   CHECK_THAT(error_of("[test]\nboundary = \"fem\"\n[membrane]\narea_term = \"on\"\n"),
              Catch::Contains("membrane.area_term") && Catch::Contains("only the ball membrane"));
   CHECK_THAT(error_of("[membrane]\narea_term = \"maybe\"\n"), Catch::Contains("membrane.area_term"));
+  // Plate bending exists for the FEM membrane only; a non-boolean is refused with the key.
+  CHECK(error_of("[test]\nboundary = \"fem\"\n[membrane]\nbending = true\n").empty());
+  CHECK_THAT(error_of("[membrane]\nbending = true\n"),
+             Catch::Contains("membrane.bending = true") && Catch::Contains("test.boundary = \"ball\"") && Catch::Contains("only the FEM membrane"));
+  CHECK_THAT(error_of("[test]\nboundary = \"rigid\"\n[membrane]\nbending = true\n"), Catch::Contains("membrane.bending"));
+  CHECK_THAT(error_of("[test]\nboundary = \"fem\"\n[membrane]\nbending = 1\n"),
+             Catch::Contains("membrane.bending") && Catch::Contains("true or false"));
   CHECK(error_of("[test]\nboundary = \"rigid\"\n[membrane]\npoisson = 0.45\n").empty());
   CHECK(error_of("[test]\nboundary = \"fem\"\n[membrane]\npoisson = 0.5\n").empty());  // the FEM membrane takes nearly incompressible latex
   CHECK_THAT(error_of("[membrane]\npoisson = 0.6\n"), Catch::Contains("membrane.poisson") && Catch::Contains("(-1, 0.5]"));

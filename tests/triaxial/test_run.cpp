@@ -232,6 +232,23 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
   check_resumed_run(parts, whole, a);
 }
 
+TEST_CASE("triaxial run: FEM membrane with plate bending, resume is bitwise", "[triaxial_run]") {
+  // The nodal rotations, spins and moments come back with the checkpoint (interrupted in shearing).
+  TriaxialCase c = tiny_case("fem");
+  c.membrane.bending = true;
+  const auto whole = fresh_dir("triaxial-fem-bending-whole");
+  const TriaxialSummary a = run_triaxial(c, quiet(whole));
+  REQUIRE(a.finished);
+  const TriaxialRecord rec = read_run(whole);
+  const HistoryRow* start = first_shear_row(rec);
+  REQUIRE(start != nullptr);
+  // Within 5 %, not 2 %: the plate carries part of the pressure by bending into the clamped bands (-2.1 % here).
+  CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.05));
+  const auto parts = fresh_dir("triaxial-fem-bending-parts");
+  CHECK_FALSE(run_triaxial(c, quiet(parts, a.steps - 1500)).finished);
+  check_resumed_run(parts, whole, a);
+}
+
 TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equals a whole run", "[triaxial_run]") {
   const TriaxialCase c = tiny_case("rigid");
   const auto whole = fresh_dir("triaxial-branch-whole");

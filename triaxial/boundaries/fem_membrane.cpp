@@ -25,6 +25,7 @@ fem::ExplicitMembraneParams membrane_params(const TriaxialCase& c, double mass_s
   params.mass_scaling = mass_scaling;
   params.local_damping = mp.local_damping;  // as for the membrane balls: a like-for-like comparison
   params.threads = static_cast<int>(c.run.threads);
+  params.bending = mp.bending;
   return params;
 }
 
@@ -214,6 +215,16 @@ void FemMembrane::save_own(BoundaryState& s) const {
   for (const auto& a : m.prescribed)
     for (bool b : a) axes.values.push_back(b ? 1.0 : 0.0);
   s.put("prescribed", std::move(axes));
+  if (model_->membrane.bending()) {  // only then: the state of a run without bending is unchanged
+    BoundaryState::Table rotation{4, {}}, held{1, {}};
+    for (const auto& q : m.rotation)
+      for (double v : {q.w(), q.x(), q.y(), q.z()}) rotation.values.push_back(v);
+    for (char h : m.rotation_held) held.values.push_back(h ? 1.0 : 0.0);
+    s.put("rotation", std::move(rotation));
+    s.put("spin", m.spin);
+    s.put("moment", m.moment);
+    s.put("rotation_held", std::move(held));
+  }
   s.put("bins_built_at", c.bins_built_at);
   s.put("history_particle", c.history_particle);
   s.put("history_point", c.history_point);
@@ -240,6 +251,13 @@ void FemMembrane::restore_own(const BoundaryState& s) {
   const std::vector<double>& axes = s.table("prescribed", 3).values;
   m.prescribed.resize(axes.size() / 3);
   for (std::size_t k = 0; k < axes.size(); ++k) m.prescribed[k / 3][k % 3] = axes[k] != 0.0;
+  if (model_->membrane.bending()) {
+    const std::vector<double>& q = s.table("rotation", 4).values;
+    for (std::size_t k = 0; k + 3 < q.size(); k += 4) m.rotation.emplace_back(q[k], q[k + 1], q[k + 2], q[k + 3]);
+    m.spin = s.vectors("spin");
+    m.moment = s.vectors("moment");
+    for (double h : s.table("rotation_held", 1).values) m.rotation_held.push_back(h != 0.0 ? 1 : 0);
+  }
   coupling::MembraneContactState contacts;
   contacts.bins_built_at = s.vectors("bins_built_at");
   contacts.history_particle = s.integers("history_particle");
