@@ -12,39 +12,51 @@ namespace flexmem::fem {
 Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q) {
   const double sign = q.w() < 0.0 ? -1.0 : 1.0;  // the same rotation, angle <= pi
   const Eigen::Vector3d v = sign * q.vec();
-  const double s = v.norm(), w = sign * q.w();
-  if (s < 1e-300) return 2.0 * v;
+  const double s2 = v.squaredNorm(), w = sign * q.w();
+  // angle / sin(angle / 2) = 2 atan(t) / s, t = s / w; for t < 0.01 its series to t^6 (error < t^8 / 9,
+  // below round-off) spares the atan2 of the small rotations that bending strains are.
+  const double t2 = s2 / (w * w);
+  if (t2 < 1e-4) return (2.0 / w) * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 / 7.0))) * v;
+  const double s = std::sqrt(s2);
   return (2.0 * std::atan2(s, w) / s) * v;
 }
 
 Eigen::Quaterniond rotation_quaternion(const Eigen::Vector3d& phi) {
-  const double h = 0.5 * phi.norm();
-  const double sinc = h > 1e-4 ? std::sin(h) / h : 1.0 - h * h / 6.0;  // series: error < h^4 / 120
-  const Eigen::Vector3d v = 0.5 * sinc * phi;
+  const double h2 = 0.25 * phi.squaredNorm();  // (angle / 2)^2
+  if (h2 < 1e-8) {  // series: errors below h^6 / 720 < 1e-27 (one step's spin is tiny)
+    const Eigen::Vector3d v = 0.5 * (1.0 - h2 / 6.0) * phi;
+    return Eigen::Quaterniond(1.0 - 0.5 * h2 * (1.0 - h2 / 12.0), v.x(), v.y(), v.z());
+  }
+  const double h = std::sqrt(h2);
+  const Eigen::Vector3d v = (0.5 * std::sin(h) / h) * phi;
   return Eigen::Quaterniond(std::cos(h), v.x(), v.y(), v.z());
 }
 
 CorotatedDkt make_corotated_dkt(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1, const Eigen::Vector3d& X2,
-                                const Eigen::Matrix3d& rigidity) {
+                                const DktStiffness& stiffness) {
   const TriangleFrame f = make_triangle_frame(X0, X1, X2);
   CorotatedDkt e;
-  e.reference_axes = f.axes;
-  e.stiffness = dkt_stiffness(f.xy, rigidity);
+  e.reference_inverse = Eigen::Quaterniond(Eigen::Matrix3d(f.axes.transpose()));
   constexpr int rot[6] = {1, 2, 4, 5, 7, 8};
   for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) e.rotation_stiffness(i, j) = e.stiffness(rot[i], rot[j]);
+    for (int j = 0; j < 6; ++j) e.rotation_stiffness(i, j) = stiffness(rot[i], rot[j]);
   return e;
+}
+
+CorotatedDkt make_corotated_dkt(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1, const Eigen::Vector3d& X2,
+                                const Eigen::Matrix3d& rigidity) {
+  return make_corotated_dkt(X0, X1, X2, dkt_stiffness(make_triangle_frame(X0, X1, X2).xy, rigidity));
 }
 
 BendingResponse corotated_dkt_response(const CorotatedDkt& e, const std::array<Eigen::Vector3d, 3>& x,
                                        const std::array<Eigen::Quaterniond, 3>& rotation) {
   const TriangleFrame f = make_triangle_frame(x[0], x[1], x[2]);
   const Eigen::Matrix3d& A = f.axes;
-  const Eigen::Matrix3d A0t = e.reference_axes.transpose();
+  const Eigen::Quaterniond frame(A);  // one matrix-to-quaternion conversion per element
   Eigen::Matrix<double, 6, 1> theta;
   for (int a = 0; a < 3; ++a) {
     // A R_a A0^T: the node's rotation as seen from the co-rotated element frame.
-    const Eigen::Quaterniond relative(A * rotation[a].toRotationMatrix() * A0t);
+    const Eigen::Quaterniond relative = frame * rotation[a] * e.reference_inverse;
     theta.segment<2>(2 * a) = rotation_vector(relative).head<2>();
   }
   const Eigen::Matrix<double, 6, 1> m = e.rotation_stiffness * theta;  // local nodal moments dE/dtheta
@@ -73,13 +85,13 @@ double dkt_rotary_inertia(const CorotatedDkt& e, double nodal_mass, double thick
   return std::max(physical, 2.0 * k_max / (omega_membrane * omega_membrane));
 }
 
-double dkt_critical_time_step(const CorotatedDkt& e, double nodal_mass, double rotary_inertia) {
+double dkt_critical_time_step(const DktStiffness& stiffness, double nodal_mass, double rotary_inertia) {
   Eigen::Matrix<double, 9, 1> s;  // M^-1/2
   for (int a = 0; a < 3; ++a) {
     s(3 * a) = 1.0 / std::sqrt(nodal_mass);
     s(3 * a + 1) = s(3 * a + 2) = 1.0 / std::sqrt(rotary_inertia);
   }
-  const Eigen::Matrix<double, 9, 9> scaled = s.asDiagonal() * e.stiffness * s.asDiagonal();
+  const Eigen::Matrix<double, 9, 9> scaled = s.asDiagonal() * stiffness * s.asDiagonal();
   const double lambda =
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>>(scaled, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
   return 2.0 / std::sqrt(lambda);

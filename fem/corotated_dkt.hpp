@@ -15,12 +15,17 @@
 
 namespace flexmem::fem {
 
-// Reference data of one element, fixed at installation.
+// Reference data of one element, fixed at installation (kept small: every step streams it).
 struct CorotatedDkt {
-  Eigen::Matrix3d reference_axes;                 // A0, rows e1, e2, e3
+  Eigen::Quaterniond reference_inverse;            // A0^T (A0: reference axes, rows e1, e2, e3)
   Eigen::Matrix<double, 6, 6> rotation_stiffness;  // DKT block on (theta_x, theta_y) x 3 nodes, N m
-  Eigen::Matrix<double, 9, 9> stiffness;           // the whole DKT (w, theta_x, theta_y) x 3, for the step estimate
 };
+
+using DktStiffness = Eigen::Matrix<double, 9, 9>;  // fem/dkt: (w, theta_x, theta_y) x 3 nodes
+
+// From the whole reference DKT stiffness of the triangle (dkt_stiffness on its reference frame).
+CorotatedDkt make_corotated_dkt(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1, const Eigen::Vector3d& X2,
+                                const DktStiffness& stiffness);
 
 // `rigidity`: bending_rigidity_matrix (fem/membrane_material.hpp). Throws for a degenerate triangle.
 CorotatedDkt make_corotated_dkt(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1, const Eigen::Vector3d& X2,
@@ -52,6 +57,6 @@ double dkt_rotary_inertia(const CorotatedDkt& element, double nodal_mass, double
 // masses: `nodal_mass` on w, `rotary_inertia` on each rotation), s. The element eigenvalues bound
 // the assembled one; the in-plane (SVK) and bending dofs of a flat element do not couple, so the
 // membrane's step is the smaller of the two.
-double dkt_critical_time_step(const CorotatedDkt& element, double nodal_mass, double rotary_inertia);
+double dkt_critical_time_step(const DktStiffness& stiffness, double nodal_mass, double rotary_inertia);
 
 }  // namespace flexmem::fem

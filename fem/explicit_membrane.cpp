@@ -9,6 +9,8 @@
 
 #include "core/error.hpp"
 #include "core/validate_value.hpp"
+#include "fem/dkt.hpp"
+#include "fem/triangle_frame.hpp"
 
 namespace flexmem::fem {
 
@@ -59,10 +61,11 @@ ExplicitMembrane::ExplicitMembrane(const meshes::SurfaceMesh& mesh, const Explic
     bending_.reserve(triangles_.size());
     for (std::size_t e = 0; e < triangles_.size(); ++e) {
       const std::array<Eigen::Vector3d, 3> X{x_[triangles_[e][0]], x_[triangles_[e][1]], x_[triangles_[e][2]]};
-      bending_.push_back(make_corotated_dkt(X[0], X[1], X[2], D));
+      const DktStiffness K = dkt_stiffness(make_triangle_frame(X[0], X[1], X[2]).xy, D);
+      bending_.push_back(make_corotated_dkt(X[0], X[1], X[2], K));
       const double nodal = params.density * t * elements_[e].reference_area / 3.0;
       const double inertia = dkt_rotary_inertia(bending_.back(), nodal, t, svk_critical_time_step(X, E, nu, params.density));
-      bending_step_.push_back(dkt_critical_time_step(bending_.back(), nodal, inertia));
+      bending_step_.push_back(dkt_critical_time_step(K, nodal, inertia));
       for (int v : triangles_[e]) j_[v] += params.mass_scaling * inertia;
     }
     q_.assign(n, Eigen::Quaterniond::Identity());

@@ -139,7 +139,7 @@ Installation FemMembrane::install() {
                         fmt("%.4g", model_->membrane.critical_time_step()) + " s";
   in.description = "FEM membrane: " + std::to_string(hex.balls_per_ring) + " nodes per ring x " +
                    std::to_string(hex.rows + 2 * hex.extension_rows) + " rows = " + std::to_string(node_count()) + " nodes, " +
-                   std::to_string(mesh.triangles.size()) + " SVK triangles (edge " + fmt("%.5g", edge) + " m), mid-surface R = " +
+                   std::to_string(mesh.triangles.size()) + (mp.bending ? " SVK + DKT triangles (plate bending, nodal rotations; edge " : " SVK triangles (edge ") + fmt("%.5g", edge) + " m), mid-surface R = " +
                    fmt("%.5g", hex.radius) + " m (contact surface at " + fmt("%.5g", hex.radius - 0.5 * mp.thickness) +
                    " m, " + (touching ? "touching the outermost particle" : "at R_wall") + "), mass scale " + fmt("%.4g", mass_scale_) + (mp.auto_density ? " (automatic)" : "") + ", membrane mass " +
                    fmt("%.4g", mass) + " kg, " + std::to_string(band_.size()) + " clamped band nodes";
