@@ -60,4 +60,23 @@ inline BondForce bond_force(double kn, double ks, double cn, double cs, double r
   return out;
 }
 
+// A batch of bonds as structure-of-arrays, evaluated in one vectorized loop with the rounding of
+// the scalar law above, term for term: inputs d = x_i - x_j, dv, spin and the bond's constants;
+// the shear displacement (sx, sy, sz) is read and, with update_shear, written back; outputs the
+// force on i (f), the torque arm n x Fs (a), Fs itself and the tension; with energy the viscous
+// dissipation over dt (left unset otherwise).
+struct BondBatch {
+  static constexpr int capacity = 64;
+  int size = 0;
+  int bond[capacity];
+  double dx[capacity], dy[capacity], dz[capacity], dvx[capacity], dvy[capacity], dvz[capacity];
+  double spx[capacity], spy[capacity], spz[capacity];
+  double rest[capacity], kn[capacity], ks[capacity], cn[capacity], cs[capacity];
+  double sx[capacity], sy[capacity], sz[capacity];
+  double fx[capacity], fy[capacity], fz[capacity], ax[capacity], ay[capacity], az[capacity];
+  double fsx[capacity], fsy[capacity], fsz[capacity], tension[capacity], dissipated[capacity];
+};
+
+void bond_batch(BondBatch& batch, double dt, bool update_shear, bool energy);
+
 }  // namespace flexmem::dem

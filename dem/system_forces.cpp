@@ -378,51 +378,61 @@ void DemSystem::bond_forces(double dt, bool update) {
   const int nbonded = static_cast<int>(bonded_.size());
 #pragma omp parallel num_threads(nt) if (nt > 1)
   {
+    // Bonds in chunks of one batch: gathered, evaluated in one vectorized loop (the law of
+    // contact_bond.hpp, same rounding), written back. A bond's result does not depend on its chunk.
+    BondBatch batch;
+    const int chunks = (nbnd + BondBatch::capacity - 1) / BondBatch::capacity;
 #pragma omp for schedule(static)
-    for (int k = 0; k < nbnd; ++k) {
-      Bond& b = bonds_[k];
-      bond_state_[k] = 0;
-      if (b.broken) continue;
-      const BondCoeffs& c = bond_coeffs_[k];
-      const double* xi = p_.position[b.i].data();
-      const double* xj = p_.position[b.j].data();
-      const double* vi = p_.velocity[b.i].data();
-      const double* vj = p_.velocity[b.j].data();
-      const double* wi = p_.angular_velocity[b.i].data();
-      const double* wj = p_.angular_velocity[b.j].data();
-      const double ri = p_.radius[b.i], rj = p_.radius[b.j];
-      // The law of contact_bond.hpp written out on scalars, term for term (same rounding).
-      double n[3], dv[3], sp[3], vt[3], fs[3];
-      for (int d = 0; d < 3; ++d) n[d] = xi[d] - xj[d];
-      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      for (int d = 0; d < 3; ++d) {
-        n[d] /= len;
-        dv[d] = vi[d] - vj[d];
-        sp[d] = ri * wi[d] + rj * wj[d];
+    for (int q = 0; q < chunks; ++q) {
+      const int k_end = std::min(nbnd, (q + 1) * BondBatch::capacity);
+      batch.size = 0;
+      for (int k = q * BondBatch::capacity; k < k_end; ++k) {
+        const Bond& b = bonds_[k];
+        bond_state_[k] = 0;
+        if (b.broken) continue;
+        const BondCoeffs& c = bond_coeffs_[k];
+        const double* xi = p_.position[b.i].data();
+        const double* xj = p_.position[b.j].data();
+        const double* vi = p_.velocity[b.i].data();
+        const double* vj = p_.velocity[b.j].data();
+        const double* wi = p_.angular_velocity[b.i].data();
+        const double* wj = p_.angular_velocity[b.j].data();
+        const double ri = p_.radius[b.i], rj = p_.radius[b.j];
+        const int m = batch.size++;
+        batch.bond[m] = k;
+        batch.dx[m] = xi[0] - xj[0];
+        batch.dy[m] = xi[1] - xj[1];
+        batch.dz[m] = xi[2] - xj[2];
+        batch.dvx[m] = vi[0] - vj[0];
+        batch.dvy[m] = vi[1] - vj[1];
+        batch.dvz[m] = vi[2] - vj[2];
+        batch.spx[m] = ri * wi[0] + rj * wj[0];
+        batch.spy[m] = ri * wi[1] + rj * wj[1];
+        batch.spz[m] = ri * wi[2] + rj * wj[2];
+        batch.rest[m] = b.rest_length;
+        batch.kn[m] = c.kn;
+        batch.ks[m] = c.ks;
+        batch.cn[m] = c.cn;
+        batch.cs[m] = c.cs;
+        batch.sx[m] = b.shear.x();
+        batch.sy[m] = b.shear.y();
+        batch.sz[m] = b.shear.z();
       }
-      const double vn = dv[0] * n[0] + dv[1] * n[1] + dv[2] * n[2];
-      vt[0] = dv[0] - vn * n[0] - (sp[1] * n[2] - sp[2] * n[1]);
-      vt[1] = dv[1] - vn * n[1] - (sp[2] * n[0] - sp[0] * n[2]);
-      vt[2] = dv[2] - vn * n[2] - (sp[0] * n[1] - sp[1] * n[0]);
-      const double tension = c.kn * (len - b.rest_length) + c.cn * vn;
-      double* sh = b.shear.data();
-      if (update) {
-        for (int d = 0; d < 3; ++d) sh[d] += vt[d] * dt;
-        const double sn = sh[0] * n[0] + sh[1] * n[1] + sh[2] * n[2];
-        for (int d = 0; d < 3; ++d) sh[d] -= sn * n[d];
+      bond_batch(batch, dt, update, track);
+      for (int m = 0; m < batch.size; ++m) {
+        const int k = batch.bond[m];
+        const BondCoeffs& c = bond_coeffs_[k];
+        if (update) bonds_[k].shear = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
+        bond_force_[k] = Vec3(batch.fx[m], batch.fy[m], batch.fz[m]);
+        bond_arm_[k] = Vec3(batch.ax[m], batch.ay[m], batch.az[m]);
+        if (track) bond_diss_[k] = batch.dissipated[m];
+        bool breaks = batch.tension[m] > c.normal_strength;
+        if (c.shear_strength < std::numeric_limits<double>::infinity()) {
+          const double fsx = batch.fsx[m], fsy = batch.fsy[m], fsz = batch.fsz[m];
+          breaks = breaks || std::sqrt(fsx * fsx + fsy * fsy + fsz * fsz) > c.shear_strength;
+        }
+        bond_state_[k] = breaks ? 2 : 1;
       }
-      for (int d = 0; d < 3; ++d) fs[d] = -(c.ks * sh[d] + c.cs * vt[d]);
-      double* f = bond_force_[k].data();
-      double* arm = bond_arm_[k].data();
-      for (int d = 0; d < 3; ++d) f[d] = -tension * n[d] + fs[d];
-      arm[0] = n[1] * fs[2] - n[2] * fs[1];
-      arm[1] = n[2] * fs[0] - n[0] * fs[2];
-      arm[2] = n[0] * fs[1] - n[1] * fs[0];
-      if (track) bond_diss_[k] = (c.cn * vn * vn + c.cs * (vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2])) * dt;
-      bool breaks = tension > c.normal_strength;
-      if (c.shear_strength < std::numeric_limits<double>::infinity())
-        breaks = breaks || std::sqrt(fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2]) > c.shear_strength;
-      bond_state_[k] = breaks ? 2 : 1;
     }
 #pragma omp for schedule(static)
     for (int m = 0; m < nbonded; ++m) {

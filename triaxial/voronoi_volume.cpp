@@ -368,6 +368,10 @@ void check_core(const CoreRegion& core, double bottom_z, double top_z, double un
     }
 }
 
+bool in_core(const CoreRegion& core, const Point& c) {
+  return std::hypot(c.x(), c.y()) <= core.radius && c.z() >= core.z_lo && c.z() <= core.z_hi;
+}
+
 // Radical tessellation inside `box` (in units; its z range is the platens), each cell closed by
 // a closure from make_cell_volume, summed in input order. Each of `threads` threads has its own
 // container (voro++'s radical search keeps its scratch there) and closure and computes every
@@ -407,6 +411,7 @@ VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<do
         int k = 0;
         if (loop.start()) do {
             if (k++ % team != me) continue;
+            if (core.cells_only && !(core.defined() && in_core(core, centres[loop.pid()]))) continue;
             double x, y, z;
             loop.pos(x, y, z);
             if (con.compute_cell(cell, loop)) volume[loop.pid()] = cell_volume(cell, Point(x, y, z)) * unit * unit * unit;
@@ -423,8 +428,7 @@ VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<do
   VoronoiVolume out;
   for (int i = 0; i < n; ++i) {
     out.total += volume[i];
-    const Point& c = centres[i];
-    if (std::hypot(c.x(), c.y()) <= core.radius && c.z() >= core.z_lo && c.z() <= core.z_hi) {
+    if (in_core(core, centres[i])) {
       ++out.core_particles;
       out.core_solid += 4.0 / 3.0 * M_PI * radii[i] * radii[i] * radii[i];
       out.core_cells += volume[i];
@@ -438,7 +442,12 @@ VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<do
   } else {
     out.core_porosity = 1.0 - out.core_solid / out.core_cells;
   }
-  if (with_cell_volumes) out.cell_volumes = std::move(volume);
+  if (core.cells_only) {
+    out.total = std::numeric_limits<double>::quiet_NaN();
+    if (with_cell_volumes) out.cell_volumes.assign(n, out.total);
+  } else if (with_cell_volumes) {
+    out.cell_volumes = std::move(volume);
+  }
   return out;
 }
 
