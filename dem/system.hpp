@@ -212,11 +212,11 @@ class DemSystem {
   std::vector<std::uint32_t> wall_candidates_;  // walls within r + skin at the last build
   std::vector<double> plane_built_, cylinder_built_;  // plane offsets n.p and cylinder radii then
 
-  // bonds streamed (system_forces.cpp): constants per bond, bonds per particle, scratch
-  struct BondCoeffs {
-    double kn, ks, cn, cs, normal_strength, shear_strength;
+  // bonds streamed (system_forces.cpp): dashpots per bond, bonds per particle, scratch (threads)
+  struct BondDashpots {
+    double cn, cs;
   };
-  std::vector<BondCoeffs> bond_coeffs_;
+  std::vector<BondDashpots> bond_dashpots_;
   std::vector<int> bond_row_, bond_entry_;  // per particle: its bonds ascending, ~k where it is j
   std::vector<int> bonded_;                 // particles with bonds
   std::vector<Vec3> bond_force_, bond_arm_;

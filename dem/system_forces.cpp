@@ -333,20 +333,18 @@ void DemSystem::mark_deferred(int nt) {
   }
 }
 
-// Per bond, the constants of the force law (the dashpots need the masses, fixed while the
-// neighbour list lives) and per particle its bonds, ascending: built with the list.
+// Per bond its dashpot constants (they need the masses, fixed while the neighbour list lives)
+// and per particle its bonds, ascending: built with the list.
 void DemSystem::build_bond_stream() {
   const int nbnd = static_cast<int>(bonds_.size());
   const int n = p_.size();
-  bond_coeffs_.resize(nbnd);
+  bond_dashpots_.resize(nbnd);
   for (int k = 0; k < nbnd; ++k) {
     const Bond& b = bonds_[k];
     const BondParams& bp = bond_params_[b.params];
     const double meff = effective_mass(p_.mass[b.i], p_.mass[b.j]);
-    bond_coeffs_[k] = {bp.normal_stiffness, bp.shear_stiffness,
-                       2.0 * bp.normal_damping_ratio * std::sqrt(meff * bp.normal_stiffness),
-                       2.0 * bp.shear_damping_ratio * std::sqrt(meff * bp.shear_stiffness),
-                       bp.normal_strength, bp.shear_strength};
+    bond_dashpots_[k] = {2.0 * bp.normal_damping_ratio * std::sqrt(meff * bp.normal_stiffness),
+                         2.0 * bp.shear_damping_ratio * std::sqrt(meff * bp.shear_stiffness)};
   }
   bond_row_.assign(n + 1, 0);
   for (const Bond& b : bonds_) {
@@ -365,103 +363,147 @@ void DemSystem::build_bond_stream() {
     if (bond_row_[i + 1] > bond_row_[i]) bonded_.push_back(i);
 }
 
-// The fixed-topology bonds, streamed: each bond's force from its two particles (no search),
-// then every bonded particle gathers its bonds in bond order, as a serial scatter would.
+// The fixed-topology bonds, streamed: each bond's force from its two particles (no search), in
+// chunks of one vectorized batch (the law of contact_bond.hpp, same rounding). A bond's result
+// does not depend on its chunk; every particle sums its bonds in bond order, as a serial scatter
+// would, so the result does not depend on the thread count either.
 void DemSystem::bond_forces(double dt, bool update) {
   const int nbnd = static_cast<int>(bonds_.size());
-  bond_force_.resize(nbnd);
-  bond_arm_.resize(nbnd);
-  bond_diss_.resize(nbnd);
-  bond_state_.resize(nbnd);
   const bool track = config_.track_energy;
   const int nt = nbnd > 4096 ? working_threads() : 1;
-  const int nbonded = static_cast<int>(bonded_.size());
-#pragma omp parallel num_threads(nt) if (nt > 1)
-  {
-    // Bonds in chunks of one batch: gathered, evaluated in one vectorized loop (the law of
-    // contact_bond.hpp, same rounding), written back. A bond's result does not depend on its chunk.
+  const int chunks = (nbnd + BondBatch::capacity - 1) / BondBatch::capacity;
+  auto evaluate_chunk = [&](int q, BondBatch& batch) {
+    const int k_end = std::min(nbnd, (q + 1) * BondBatch::capacity);
+    batch.size = 0;
+    for (int k = q * BondBatch::capacity; k < k_end; ++k) {
+      const Bond& b = bonds_[k];
+      if (b.broken) continue;
+      const BondParams& bp = bond_params_[b.params];
+      const double* xi = p_.position[b.i].data();
+      const double* xj = p_.position[b.j].data();
+      const double* vi = p_.velocity[b.i].data();
+      const double* vj = p_.velocity[b.j].data();
+      const double* wi = p_.angular_velocity[b.i].data();
+      const double* wj = p_.angular_velocity[b.j].data();
+      const double ri = p_.radius[b.i], rj = p_.radius[b.j];
+      const int m = batch.size++;
+      batch.bond[m] = k;
+      batch.dx[m] = xi[0] - xj[0];
+      batch.dy[m] = xi[1] - xj[1];
+      batch.dz[m] = xi[2] - xj[2];
+      batch.dvx[m] = vi[0] - vj[0];
+      batch.dvy[m] = vi[1] - vj[1];
+      batch.dvz[m] = vi[2] - vj[2];
+      batch.spx[m] = ri * wi[0] + rj * wj[0];
+      batch.spy[m] = ri * wi[1] + rj * wj[1];
+      batch.spz[m] = ri * wi[2] + rj * wj[2];
+      batch.rest[m] = b.rest_length;
+      batch.kn[m] = bp.normal_stiffness;
+      batch.ks[m] = bp.shear_stiffness;
+      batch.cn[m] = bond_dashpots_[k].cn;
+      batch.cs[m] = bond_dashpots_[k].cs;
+      batch.sx[m] = b.shear.x();
+      batch.sy[m] = b.shear.y();
+      batch.sz[m] = b.shear.z();
+    }
+    bond_batch(batch, dt, update, track);
+  };
+  // Lane m of a batch: stores the shear displacement back, returns whether the bond breaks now.
+  auto finish_lane = [&](const BondBatch& batch, int m) {
+    Bond& b = bonds_[batch.bond[m]];
+    if (update) b.shear = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
+    const BondParams& bp = bond_params_[b.params];
+    bool breaks = batch.tension[m] > bp.normal_strength;
+    if (bp.shear_strength < std::numeric_limits<double>::infinity()) {
+      const double fsx = batch.fsx[m], fsy = batch.fsy[m], fsz = batch.fsz[m];
+      breaks = breaks || std::sqrt(fsx * fsx + fsy * fsy + fsz * fsz) > bp.shear_strength;
+    }
+    return breaks;
+  };
+  bool any_broken = false;
+  if (nt == 1) {
+    // One thread: each bond's force goes straight to its two particles, in bond order, the order
+    // in which the gather below sums them: the same sums without the scratch arrays.
     BondBatch batch;
-    const int chunks = (nbnd + BondBatch::capacity - 1) / BondBatch::capacity;
-#pragma omp for schedule(static)
     for (int q = 0; q < chunks; ++q) {
-      const int k_end = std::min(nbnd, (q + 1) * BondBatch::capacity);
-      batch.size = 0;
-      for (int k = q * BondBatch::capacity; k < k_end; ++k) {
-        const Bond& b = bonds_[k];
-        bond_state_[k] = 0;
-        if (b.broken) continue;
-        const BondCoeffs& c = bond_coeffs_[k];
-        const double* xi = p_.position[b.i].data();
-        const double* xj = p_.position[b.j].data();
-        const double* vi = p_.velocity[b.i].data();
-        const double* vj = p_.velocity[b.j].data();
-        const double* wi = p_.angular_velocity[b.i].data();
-        const double* wj = p_.angular_velocity[b.j].data();
-        const double ri = p_.radius[b.i], rj = p_.radius[b.j];
-        const int m = batch.size++;
-        batch.bond[m] = k;
-        batch.dx[m] = xi[0] - xj[0];
-        batch.dy[m] = xi[1] - xj[1];
-        batch.dz[m] = xi[2] - xj[2];
-        batch.dvx[m] = vi[0] - vj[0];
-        batch.dvy[m] = vi[1] - vj[1];
-        batch.dvz[m] = vi[2] - vj[2];
-        batch.spx[m] = ri * wi[0] + rj * wj[0];
-        batch.spy[m] = ri * wi[1] + rj * wj[1];
-        batch.spz[m] = ri * wi[2] + rj * wj[2];
-        batch.rest[m] = b.rest_length;
-        batch.kn[m] = c.kn;
-        batch.ks[m] = c.ks;
-        batch.cn[m] = c.cn;
-        batch.cs[m] = c.cs;
-        batch.sx[m] = b.shear.x();
-        batch.sy[m] = b.shear.y();
-        batch.sz[m] = b.shear.z();
-      }
-      bond_batch(batch, dt, update, track);
+      evaluate_chunk(q, batch);
       for (int m = 0; m < batch.size; ++m) {
         const int k = batch.bond[m];
-        const BondCoeffs& c = bond_coeffs_[k];
-        if (update) bonds_[k].shear = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
-        bond_force_[k] = Vec3(batch.fx[m], batch.fy[m], batch.fz[m]);
-        bond_arm_[k] = Vec3(batch.ax[m], batch.ay[m], batch.az[m]);
-        if (track) bond_diss_[k] = batch.dissipated[m];
-        bool breaks = batch.tension[m] > c.normal_strength;
-        if (c.shear_strength < std::numeric_limits<double>::infinity()) {
-          const double fsx = batch.fsx[m], fsy = batch.fsy[m], fsz = batch.fsz[m];
-          breaks = breaks || std::sqrt(fsx * fsx + fsy * fsy + fsz * fsz) > c.shear_strength;
+        if (finish_lane(batch, m)) {  // breaking now: carries nothing
+          if (update) {
+            bonds_[k].broken = true;
+            any_broken = true;
+          }
+          continue;
         }
-        bond_state_[k] = breaks ? 2 : 1;
+        if (track && update) acc_.dissipated_viscous += batch.dissipated[m];
+        const Bond& b = bonds_[k];
+        double* fi = p_.force[b.i].data();
+        double* fj = p_.force[b.j].data();
+        double* ti = p_.torque[b.i].data();
+        double* tj = p_.torque[b.j].data();
+        const double ri = p_.radius[b.i], rj = p_.radius[b.j];
+        const double f[3] = {batch.fx[m], batch.fy[m], batch.fz[m]};
+        const double a[3] = {batch.ax[m], batch.ay[m], batch.az[m]};
+        for (int d = 0; d < 3; ++d) {
+          fi[d] += f[d];
+          ti[d] -= ri * a[d];
+          fj[d] -= f[d];
+          tj[d] -= rj * a[d];
+        }
       }
     }
+  } else {
+    // Threads: the forces into scratch arrays, then every bonded particle gathers its bonds.
+    bond_force_.resize(nbnd);
+    bond_arm_.resize(nbnd);
+    bond_diss_.resize(nbnd);
+    bond_state_.resize(nbnd);
+    const int nbonded = static_cast<int>(bonded_.size());
+#pragma omp parallel num_threads(nt)
+    {
+      BondBatch batch;
 #pragma omp for schedule(static)
-    for (int m = 0; m < nbonded; ++m) {
-      const int i = bonded_[m];
-      double* f = p_.force[i].data();
-      double* t = p_.torque[i].data();
-      const double r = p_.radius[i];
-      for (int e = bond_row_[i]; e < bond_row_[i + 1]; ++e) {
-        const int code = bond_entry_[e];
-        const int k = code >= 0 ? code : ~code;
-        if (bond_state_[k] != 1) continue;  // broken before, or breaking now: carries nothing
-        const double* bf = bond_force_[k].data();
-        const double* ba = bond_arm_[k].data();
-        if (code >= 0) {
-          for (int d = 0; d < 3; ++d) f[d] += bf[d];
-        } else {
-          for (int d = 0; d < 3; ++d) f[d] -= bf[d];
+      for (int q = 0; q < chunks; ++q) {
+        const int k_end = std::min(nbnd, (q + 1) * BondBatch::capacity);
+        for (int k = q * BondBatch::capacity; k < k_end; ++k) bond_state_[k] = 0;  // broken before
+        evaluate_chunk(q, batch);
+        for (int m = 0; m < batch.size; ++m) {
+          const int k = batch.bond[m];
+          bond_force_[k] = Vec3(batch.fx[m], batch.fy[m], batch.fz[m]);
+          bond_arm_[k] = Vec3(batch.ax[m], batch.ay[m], batch.az[m]);
+          if (track) bond_diss_[k] = batch.dissipated[m];
+          bond_state_[k] = finish_lane(batch, m) ? 2 : 1;
         }
-        for (int d = 0; d < 3; ++d) t[d] -= r * ba[d];
+      }
+#pragma omp for schedule(static)
+      for (int m = 0; m < nbonded; ++m) {
+        const int i = bonded_[m];
+        double* f = p_.force[i].data();
+        double* t = p_.torque[i].data();
+        const double r = p_.radius[i];
+        for (int e = bond_row_[i]; e < bond_row_[i + 1]; ++e) {
+          const int code = bond_entry_[e];
+          const int k = code >= 0 ? code : ~code;
+          if (bond_state_[k] != 1) continue;  // broken before, or breaking now: carries nothing
+          const double* bf = bond_force_[k].data();
+          const double* ba = bond_arm_[k].data();
+          if (code >= 0) {
+            for (int d = 0; d < 3; ++d) f[d] += bf[d];
+          } else {
+            for (int d = 0; d < 3; ++d) f[d] -= bf[d];
+          }
+          for (int d = 0; d < 3; ++d) t[d] -= r * ba[d];
+        }
       }
     }
-  }
-  bool any_broken = false;
-  for (int k = 0; k < nbnd; ++k) {  // in bond order: deterministic
-    if (bond_state_[k] == 2 && update) {
-      bonds_[k].broken = true;
-      any_broken = true;
+    for (int k = 0; k < nbnd; ++k) {  // in bond order: deterministic
+      if (bond_state_[k] == 2 && update) {
+        bonds_[k].broken = true;
+        any_broken = true;
+      }
+      if (track && update && bond_state_[k] == 1) acc_.dissipated_viscous += bond_diss_[k];
     }
-    if (track && update && bond_state_[k] == 1) acc_.dissipated_viscous += bond_diss_[k];
   }
   if (any_broken) {
     rebuild_exclusions();
