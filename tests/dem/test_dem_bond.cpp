@@ -109,3 +109,54 @@ TEST_CASE("bond strength: a bond pulled beyond its normal strength breaks and ca
   sys.run(100, dt);
   CHECK(sys.particles().velocity[0].x() == v);  // free flight
 }
+
+TEST_CASE("bond batch: every lane equals the scalar law, bit for bit", "[dem][bond]") {
+  // 37 bonds (not a multiple of any vector width: the loop's tail runs too) with spread-out inputs,
+  // damping on, shear updated; each lane against bond_force of contact_bond.hpp.
+  BondBatch batch;
+  batch.size = 37;
+  std::vector<Eigen::Vector3d> shear(batch.size);
+  auto value = [](int k, int c) { return std::sin(1.7 * k + 0.9 * c + 0.3) * (1.0 + 0.1 * c); };
+  for (int m = 0; m < batch.size; ++m) {
+    batch.bond[m] = m;
+    batch.dx[m] = 2e-3 * value(m, 0);
+    batch.dy[m] = 2e-3 * value(m, 1);
+    batch.dz[m] = 2e-3 * value(m, 2) + 1e-4;
+    batch.dvx[m] = value(m, 3);
+    batch.dvy[m] = value(m, 4);
+    batch.dvz[m] = value(m, 5);
+    batch.spx[m] = 1e-3 * value(m, 6);
+    batch.spy[m] = 1e-3 * value(m, 7);
+    batch.spz[m] = 1e-3 * value(m, 8);
+    batch.rest[m] = 2e-3 * (1.0 + 0.05 * value(m, 9));
+    batch.kn[m] = 270.6 * (1.0 + 0.5 * value(m, 10));
+    batch.ks[m] = 90.2 * (1.0 + 0.5 * value(m, 11));
+    batch.cn[m] = 0.01 * (1.0 + value(m, 12));
+    batch.cs[m] = 0.005 * (1.0 + value(m, 13));
+    shear[m] = 1e-5 * Eigen::Vector3d(value(m, 14), value(m, 15), value(m, 16));
+    batch.sx[m] = shear[m].x();
+    batch.sy[m] = shear[m].y();
+    batch.sz[m] = shear[m].z();
+  }
+  const double dt = 1e-6;
+  bond_batch(batch, dt, true, true);
+  for (int m = 0; m < batch.size; ++m) {
+    const Eigen::Vector3d d(batch.dx[m], batch.dy[m], batch.dz[m]);
+    const double length = std::sqrt(d.x() * d.x() + d.y() * d.y() + d.z() * d.z());
+    const Eigen::Vector3d n(d.x() / length, d.y() / length, d.z() / length);
+    const BondForce f = bond_force(batch.kn[m], batch.ks[m], batch.cn[m], batch.cs[m], batch.rest[m], n, length,
+                                   Eigen::Vector3d(batch.dvx[m], batch.dvy[m], batch.dvz[m]),
+                                   Eigen::Vector3d(batch.spx[m], batch.spy[m], batch.spz[m]), dt, true, shear[m]);
+    CHECK(batch.fx[m] == f.force.x());
+    CHECK(batch.fy[m] == f.force.y());
+    CHECK(batch.fz[m] == f.force.z());
+    CHECK(batch.ax[m] == f.torque_arm.x());
+    CHECK(batch.ay[m] == f.torque_arm.y());
+    CHECK(batch.az[m] == f.torque_arm.z());
+    CHECK(batch.tension[m] == f.normal_force);
+    CHECK(batch.dissipated[m] == f.dissipated_viscous);
+    CHECK(batch.sx[m] == shear[m].x());
+    CHECK(batch.sy[m] == shear[m].y());
+    CHECK(batch.sz[m] == shear[m].z());
+  }
+}
