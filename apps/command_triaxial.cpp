@@ -39,7 +39,8 @@ void print_summary(const triaxial::TriaxialSummary& s, const std::filesystem::pa
   std::printf("  consolidated porosity %.4f, coordination number %.3f\n", s.consolidated_porosity, s.consolidated_coordination);
   std::printf("  final axial strain %.2f %%, q %.2f kPa (peak %.2f kPa), volumetric strain %.3f %%\n", 100 * s.final_axial_strain,
               s.final_q / 1e3, s.peak_q / 1e3, 100 * s.final_volumetric_strain);
-  std::printf("  wall time %.1f s, %.3g particle-steps/s\n", s.wall_seconds, s.particle_steps_per_second);
+  std::printf("  wall time %.1f s (the run over all its segments %.1f s), %.3g particle-steps/s\n", s.wall_seconds, s.run_wall_seconds,
+              s.particle_steps_per_second);
 }
 
 void run(const TriaxialCommandOptions& o) {

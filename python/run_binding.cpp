@@ -86,6 +86,7 @@ void bind_runs(py::module_& m) {
       .def_readonly("membrane_balls", &TriaxialSummary::membrane_balls, "membrane balls (ball) or nodes (fem); 0 for rigid")
       .def_readonly("time_step", &TriaxialSummary::time_step, "s")
       .def_readonly("wall_seconds", &TriaxialSummary::wall_seconds)
+      .def_readonly("run_wall_seconds", &TriaxialSummary::run_wall_seconds)
       .def_readonly("particle_steps_per_second", &TriaxialSummary::particle_steps_per_second)
       .def_readonly("consolidated_porosity", &TriaxialSummary::consolidated_porosity)
       .def_readonly("consolidated_coordination", &TriaxialSummary::consolidated_coordination)
@@ -114,7 +115,7 @@ void bind_runs(py::module_& m) {
       .def_readonly("boundary", &BoundaryComparison::boundary)
       .def_readonly("run_dir", &BoundaryComparison::run_dir)
       .def_readonly("measures", &BoundaryComparison::measures)
-      .def_readonly("wall_seconds", &BoundaryComparison::wall_seconds)
+      .def_readonly("wall_seconds", &BoundaryComparison::wall_seconds, "s, the run's over all its segments (consolidation excluded), also when resumed or read back")
       .def_readonly("steps", &BoundaryComparison::steps)
       .def("__repr__", [](const BoundaryComparison& b) {
         return "<flexmem.BoundaryComparison " + b.boundary + ", peak q " + std::to_string(b.measures.peak_q) + " Pa>";

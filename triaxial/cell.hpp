@@ -10,6 +10,9 @@ struct TriaxialCell {
   int specimen = 0;  // specimen particles are ids [0, specimen)
   int mat_specimen = 0, mat_platen = 1, mat_cylinder = 2, mat_membrane = -1;
   int bottom = 0, top = 1, cylinder = 0;  // wall ids
+  // m^2, pi R_cell^2 of the rigid cylinder when consolidation ended (0 before): A0 of the lab area
+  // correction for every boundary of this specimen, and the platens' servo area of a membrane's release.
+  double consolidated_area = 0.0;
 };
 
 inline double bottom_z(dem::DemSystem& d, const TriaxialCell& c) { return d.plane_wall(c.bottom).point.z(); }

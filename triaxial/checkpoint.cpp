@@ -48,18 +48,29 @@ class Reader {
   std::size_t columns_, at_ = 0;
 };
 
-// Format 5: the cross-section at the start of shearing in /driver (format 4 had none, format 3 no
-// Voronoi reference volume; format 2 kept ball and FEM fields in /driver and /fem instead of the
-// boundary's state in /boundary).
-constexpr const char* checkpoint_format = "flexmem triaxial checkpoint 5";
+// Format 6: the consolidated cell's cross-section (A0 of every boundary) and the run's wall time in
+// /driver. Format 5 took a membrane's A0 from the rigid cylinder after it backed off in the handover
+// (1.5-2.6 % too large), format 4 had no A0, format 3 no Voronoi reference volume; format 2 kept ball
+// and FEM fields in /driver and /fem instead of the boundary's state in /boundary.
+constexpr const char* checkpoint_format = "flexmem triaxial checkpoint 6";
+constexpr std::size_t driver_scalars = 23;
+
+// What changed since an older format, for the refusal.
+std::string changed_since(const std::string& format) {
+  if (format == "flexmem triaxial checkpoint 5")
+    return "format 6 measures sigma_1 of every boundary on the consolidated cell's cross-section A0 (format 5 took a membrane's A0 "
+           "and its release servo area from the rigid cylinder after it had backed off, 1.5-2.6 % larger) and keeps the run's wall time";
+  return "an earlier flexmem";
+}
 
 void write_driver(io::H5File& f, const std::string& g, const TriaxialDriverState& d) {
   const TriaxialCell& c = d.cell;
-  Rows r(21);
+  Rows r(driver_scalars);
   r << double(static_cast<int>(d.stage)) << double(d.stage_start) << d.dt << double(c.specimen) << double(c.mat_specimen)
     << double(c.mat_platen) << double(c.mat_cylinder) << double(c.mat_membrane) << double(c.bottom) << double(c.top)
     << double(c.cylinder) << d.growth_scale << d.H0 << d.V0 << d.V0_radial << d.next_output << double(d.next_snapshot)
-    << d.consolidated_porosity << d.consolidated_coordination << d.V0_voronoi << d.A0;
+    << d.consolidated_porosity << d.consolidated_coordination << d.V0_voronoi << d.A0
+    << c.consolidated_area << d.wall_seconds;
   r.write(f, g + "/scalars");
   f.write(g + "/final_radius", d.final_radius);
 }
@@ -67,7 +78,7 @@ void write_driver(io::H5File& f, const std::string& g, const TriaxialDriverState
 TriaxialDriverState read_driver(const io::H5File& f, const std::string& g) {
   TriaxialDriverState d;
   TriaxialCell& c = d.cell;
-  Reader r(f, g + "/scalars", 21);
+  Reader r(f, g + "/scalars", driver_scalars);
   d.stage = static_cast<TriaxialStage>(r.next_int());
   d.stage_start = static_cast<std::int64_t>(r.next());
   d.dt = r.next();
@@ -79,6 +90,8 @@ TriaxialDriverState read_driver(const io::H5File& f, const std::string& g) {
   d.consolidated_coordination = r.next();
   d.V0_voronoi = r.next();
   d.A0 = r.next();
+  c.consolidated_area = r.next();
+  d.wall_seconds = r.next();
   d.final_radius = f.read_doubles(g + "/final_radius");
   return d;
 }
@@ -130,7 +143,7 @@ TriaxialCheckpoint read_triaxial_checkpoint(const std::filesystem::path& path) {
   const std::string format = f.read_attribute_string("/", "format");
   if (format != checkpoint_format) {
     const bool older = format.rfind("flexmem triaxial checkpoint ", 0) == 0;
-    throw Error(path.string() + (older ? " is a checkpoint of format '" + format + "' (an earlier flexmem); this version reads '" +
+    throw Error(path.string() + (older ? " is a checkpoint of format '" + format + "' (" + changed_since(format) + "); this version reads '" +
                                              std::string(checkpoint_format) + "': rerun the case, or resume it with that version"
                                        : std::string(" is not a flexmem triaxial checkpoint (format attribute)")));
   }

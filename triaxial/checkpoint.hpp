@@ -30,6 +30,9 @@ struct TriaxialDriverState {
   double next_output = 0.0;      // axial strain of the next history row
   int next_snapshot = 0;
   double consolidated_porosity = 0.0, consolidated_coordination = 0.0;
+  // s, wall time of this run over all its segments up to its last checkpoint (a run continued from
+  // a consolidated specimen starts at 0: the consolidation is the consolidated run's)
+  double wall_seconds = 0.0;
 };
 
 struct TriaxialCheckpoint {
@@ -39,7 +42,7 @@ struct TriaxialCheckpoint {
   BoundaryState boundary;  // the installed lateral boundary's own (none before installation)
 };
 
-// A checkpoint of another format (an older flexmem) is refused with a message saying so.
+// A checkpoint of another format (an older flexmem) is refused with a message saying what changed.
 void write_triaxial_checkpoint(const std::filesystem::path& path, const TriaxialCheckpoint& checkpoint);
 TriaxialCheckpoint read_triaxial_checkpoint(const std::filesystem::path& path);
 

@@ -107,18 +107,15 @@ std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const Comp
     if (!options.quiet) std::fprintf(stderr, "compare: boundary %s -> %s\n", boundary.c_str(), row.run_dir.c_str());
     if (has_checkpoint(row.run_dir)) {
       if (checkpoint_stage(row.run_dir) != TriaxialStage::done) {
-        const TriaxialSummary s = resume_triaxial(row.run_dir, o);
-        require_finished(s, row.run_dir);
-        row.wall_seconds = s.wall_seconds;
+        require_finished(resume_triaxial(row.run_dir, o), row.run_dir);
       }
     } else {
-      const TriaxialSummary s = continue_consolidated(consolidated_dir, bc, o);
-      require_finished(s, row.run_dir);
-      row.wall_seconds = s.wall_seconds;
+      require_finished(continue_consolidated(consolidated_dir, bc, o), row.run_dir);
     }
     const TriaxialCheckpoint done = read_triaxial_checkpoint(row.run_dir / checkpoint_file_name);
     require_same_case(done.record.case_toml, bc, row.run_dir);
     row.steps = done.dem.step;
+    row.wall_seconds = done.driver.wall_seconds;  // every segment's, whether it ran now, was resumed or is reused
     row.measures = shear_measures(done.record.history);
     rows.push_back(row);
     io::write_file_atomically(options.out_dir / "compare.csv", comparison_csv(rows));  // grows as runs finish

@@ -36,7 +36,7 @@ struct BoundaryComparison {
   std::string boundary;
   std::filesystem::path run_dir;
   ShearMeasures measures;
-  double wall_seconds = 0.0;  // of this process's part of the run (0 when read back)
+  double wall_seconds = 0.0;  // s, the run's over all its segments (from its checkpoint), consolidation excluded
   std::int64_t steps = 0;
 };
 

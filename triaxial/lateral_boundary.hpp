@@ -68,6 +68,8 @@ class LateralBoundary {
 
   // ---- measurements
   virtual BoundaryVolumes volumes() const = 0;
+  // The cross-section sigma_1 is measured on before shearing, m^2 (the platens' servo uses the same).
+  virtual double section_area() const = 0;
   // sigma_3 the boundary exerts on the specimen, Pa, with the row's volumes and platen distance.
   virtual double sigma3_measured(const BoundaryVolumes& volumes, double height) const = 0;
   // Radical Voronoi cells of the specimen spheres between the platens, closed by this boundary.

@@ -54,13 +54,13 @@ VoronoiVolume TriaxialRun::voronoi_cells() {
 
 // The lab's area correction, the same for every boundary: A = A0 (1 - e_v) / (1 - e_a) = A0 (V / V0) (H0 / H)
 // while shearing (engineering strains from the start of shearing, V the boundary's Eq. 28 volume, A0 the
-// cell's cross-section then); before shearing the cell's cross-section pi R_cell^2 (the rigid cylinder's
-// current radius; a membrane keeps the radius the specimen was consolidated at). For the rigid wall both
-// are pi R^2; for a membrane the volume it sinks into the surface voids before shearing drops out.
+// cross-section of the cell the specimen was consolidated in, shared by every boundary of that specimen);
+// before shearing the boundary's section_area() (the rigid cylinder's pi R^2 where it is now; a membrane's
+// A0). For a membrane the volume it sinks into the surface voids before shearing drops out.
 double TriaxialRun::lab_area(double volume, double height) const {
   const bool sheared = st_.stage == TriaxialStage::shear || st_.stage == TriaxialStage::done;
-  if (sheared && st_.A0 > 0.0) return st_.A0 * (volume / st_.V0) * (st_.H0 / height);
-  return cell_area();
+  if (sheared) return st_.A0 * (volume / st_.V0) * (st_.H0 / height);
+  return boundary_->section_area();
 }
 
 double TriaxialRun::cell_area() const {

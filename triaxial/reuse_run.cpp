@@ -32,6 +32,7 @@ TriaxialSummary run_or_reuse_triaxial(const TriaxialCase& c, const TriaxialOptio
   s.finished = s.reused = true;
   s.stage = stage_name(cp.driver.stage);
   s.steps = cp.dem.step;
+  s.run_wall_seconds = cp.driver.wall_seconds;
   const ShearMeasures m = shear_measures(cp.record.history);
   s.final_axial_strain = m.final_axial_strain;
   s.final_q = m.final_q;

@@ -40,6 +40,7 @@ TriaxialRun::TriaxialRun(TriaxialCheckpoint cp, const TriaxialCase& c, const Tri
   io::ensure_writable_directory(options_.out_dir);
   cp.record.name = case_.run.name;
   cp.record.case_toml = to_toml(case_);
+  cp.driver.wall_seconds = 0.0;  // this run's wall time starts here; the consolidation's is the consolidated run's
   restore(std::move(cp));
   note("continuing from the consolidated specimen with boundary = " + case_.test.boundary);
 }
@@ -48,6 +49,7 @@ TriaxialSummary TriaxialRun::execute() {
   StopSignalGuard guard;
   csv_ = std::make_unique<HistoryCsv>(options_.out_dir / "history.csv", record_.history);
   start_time_ = last_checkpoint_ = last_progress_ = Clock::now();
+  wall_before_ = st_.wall_seconds;
   progress_step_ = origin_step_ = sys_->step_count();
   stage_builds_ = guarded_builds_ = sys_->neighbour_builds();
   stage_clock_ = Clock::now();
@@ -164,6 +166,7 @@ void TriaxialRun::progress() {
 }
 
 void TriaxialRun::checkpoint() {
+  st_.wall_seconds = wall_before_ + seconds_since(start_time_);
   TriaxialCheckpoint cp{sys_->get_state(), st_, record_, boundary_->save()};
   write_triaxial_checkpoint(options_.out_dir / checkpoint_file_name, cp);
   last_checkpoint_ = Clock::now();
@@ -186,6 +189,7 @@ TriaxialSummary TriaxialRun::summary(bool finished) const {
   s.membrane_balls = static_cast<std::int64_t>(boundary_->membrane_positions().size());
   s.time_step = st_.dt;
   s.wall_seconds = seconds_since(start_time_);
+  s.run_wall_seconds = wall_before_ + s.wall_seconds;
   const std::int64_t steps_here = sys_->step_count() - (origin_step_ >= 0 ? origin_step_ : sys_->step_count());
   s.particle_steps_per_second = steps_here * static_cast<double>(sys_->particles().size()) / std::max(s.wall_seconds, 1e-9);
   s.consolidated_porosity = st_.consolidated_porosity;

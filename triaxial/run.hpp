@@ -123,6 +123,7 @@ class TriaxialRun {
   TriaxialRecord record_;
   std::unique_ptr<HistoryCsv> csv_;
   Clock::time_point start_time_, last_checkpoint_, last_progress_, stage_clock_ = Clock::now();
+  double wall_before_ = 0.0;  // s, the run's wall time before this process's segment (st_.wall_seconds when it began)
   int stage_builds_ = 0;
   int guarded_builds_ = -1;  // neighbour-list builds when the time step was last guarded
   bool voronoi_noted_ = false;  // a failed Voronoi tessellation is noted once per process

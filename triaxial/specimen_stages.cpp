@@ -148,6 +148,7 @@ bool TriaxialRun::consolidate() {
       if (s > 0 && worst <= cc.stress_tolerance && row.unbalanced_ratio <= cc.unbalanced_force_ratio) {
         st_.consolidated_porosity = row.porosity;
         st_.consolidated_coordination = row.coordination;
+        st_.cell.consolidated_area = cell_area();
         note("consolidated after " + std::to_string(s) + " steps: wall stresses " + fmt("%.5g", row.wall_stress_top) + ", " +
              fmt("%.5g", row.wall_stress_bottom) + ", " + fmt("%.5g", row.wall_stress_lateral) + " Pa, porosity " +
              fmt("%.4f", row.porosity) + ", coordination " + fmt("%.3f", row.coordination) + " (mechanical " +

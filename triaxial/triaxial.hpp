@@ -43,6 +43,7 @@ struct TriaxialSummary {
   std::int64_t particles = 0, membrane_balls = 0;
   double time_step = 0.0;    // s (shearing)
   double wall_seconds = 0.0; // this process
+  double run_wall_seconds = 0.0;  // the run's over all its segments (a reused run: as stored in its checkpoint)
   double particle_steps_per_second = 0.0;
   double consolidated_porosity = 0.0, consolidated_coordination = 0.0;
   double final_axial_strain = 0.0, final_q = 0.0, peak_q = 0.0, final_volumetric_strain = 0.0;

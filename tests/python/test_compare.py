@@ -19,9 +19,11 @@ def test_compare_rigid_and_ball_on_one_specimen(tmp_path):
         assert r.measures.final_axial_strain == pytest.approx(shear["axial_strain"][-1], rel=1e-12)
         counts.add(len(run.snapshots[0].particle_radius))
     assert len(counts) == 1  # the same specimen
-    # Called again it reads the finished runs back instead of running them.
+    # Called again it reads the finished runs back instead of running them, with the wall time
+    # each run took (stored in its checkpoint), not the nothing this call spent on it.
     again = flexmem.compare(tiny_case("ball"), tmp_path, boundaries=["rigid", "ball"])
-    assert [r.wall_seconds for r in again] == [0.0, 0.0]
+    assert all(r.wall_seconds > 0.0 for r in rows)
+    assert [r.wall_seconds for r in again] == [r.wall_seconds for r in rows]
     assert [r.measures.peak_q for r in again] == [r.measures.peak_q for r in rows]
 
 

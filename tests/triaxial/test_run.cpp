@@ -2,6 +2,7 @@
 // the membrane carries the cell pressure, a resumed run is bitwise the uninterrupted one,
 // and bad input stops with a message naming the cause.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,8 @@
 #include <sstream>
 
 #include "io/hdf5_file.hpp"
+#include "triaxial/checkpoint.hpp"
+#include "triaxial/reuse_run.hpp"
 #include "triaxial/triaxial.hpp"
 #include "triaxial/case.hpp"
 #include "triaxial/output.hpp"
@@ -145,13 +148,18 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   }
   CHECK(first_shear_row(rec)->volumetric_strain_voronoi == 0.0);
   // The rigid wall went through install and release at the shearing friction and starts shearing
-  // with the cylinder at sigma_3 (2 %); its lab area is the walled cross-section, V / H.
+  // with the cylinder at sigma_3 (2 %). Its lab area is A0 (V / V0) (H0 / H) with A0 the consolidated
+  // cell's cross-section (shared with the membranes): the walled cross-section V / H times A0 / (V0 / H0),
+  // where the cylinder's servo moved it by well under 1 % in area in its own install and release.
   bool installed = false;
   for (const HistoryRow& r : rec.history) installed = installed || r.stage == TriaxialStage::release;
   CHECK(installed);
-  CHECK(first_shear_row(rec)->sigma3_measured == Approx(target).epsilon(0.02));
+  const HistoryRow* start = first_shear_row(rec);
+  CHECK(start->sigma3_measured == Approx(target).epsilon(0.02));
+  const double basis = start->area_lab * start->height / start->volume_divergence;
+  CHECK(basis == Approx(1.0).epsilon(0.01));
   for (const HistoryRow& r : rec.history)
-    if (r.stage == TriaxialStage::shear) CHECK(r.area_lab * r.height == Approx(r.volume_divergence).epsilon(1e-9));
+    if (r.stage == TriaxialStage::shear) CHECK(r.area_lab * r.height / r.volume_divergence == Approx(basis).epsilon(1e-9));
 }
 
 TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
@@ -282,6 +290,68 @@ TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equ
                     Catch::Contains("differs from the one consolidated"));
 }
 
+TEST_CASE("triaxial run: every boundary of one consolidated specimen shears on that cell's cross-section", "[triaxial_run]") {
+  TriaxialCase c = tiny_case("ball");
+  c.test.final_axial_strain = 0.002;
+  c.output.strain_interval = 0.001;
+  c.output.snapshot_strains = {0.0};
+  const auto consolidated = fresh_dir("triaxial-a0-consolidated");
+  TriaxialOptions o = quiet(consolidated);
+  o.stop_when_consolidated = true;
+  REQUIRE(run_triaxial(c, o).stage == "consolidated");
+  // The cell by hand: pi R^2 of the rigid cylinder in the consolidated specimen's engine state.
+  const TriaxialCheckpoint cp = read_triaxial_checkpoint(consolidated / checkpoint_file_name);
+  const double R = cp.dem.cylinder_walls.at(cp.driver.cell.cylinder).radius;
+  const double A0 = M_PI * R * R;
+  CHECK(std::abs(R / (0.5 * c.specimen.diameter) - 1.0) > 1e-4);  // the servo moved it from the generation radius
+  for (const char* boundary : {"rigid", "ball", "fem"}) {
+    INFO(boundary);
+    TriaxialCase bc = c;
+    bc.test.boundary = boundary;
+    const auto dir = fresh_dir(std::string("triaxial-a0-") + boundary);
+    REQUIRE(continue_consolidated(consolidated, bc, quiet(dir)).finished);
+    const TriaxialCheckpoint done = read_triaxial_checkpoint(dir / checkpoint_file_name);
+    CHECK(done.driver.A0 == Approx(A0).epsilon(1e-14));
+    const TriaxialRecord rec = read_run(dir);
+    const HistoryRow* start = first_shear_row(rec);
+    REQUIRE(start != nullptr);
+    CHECK(start->area_lab == Approx(A0).epsilon(1e-14));  // e_v = e_a = 0 on the first shearing row
+    if (std::string(boundary) == "rigid") continue;
+    // A membrane's release servo reads sigma_1 on the same area, although the cylinder backed off
+    // in the handover (it would have given pi R'^2 > A0).
+    const double R_after = done.dem.cylinder_walls.at(done.driver.cell.cylinder).radius;
+    CHECK(R_after > R);
+    for (const HistoryRow& r : rec.history)
+      if (r.stage == TriaxialStage::release) CHECK(r.area_lab == A0);
+    for (int k : {done.driver.cell.bottom, done.driver.cell.top}) CHECK(done.dem.plane_walls.at(k).area == A0);
+  }
+}
+
+TEST_CASE("triaxial run: the run's wall time sums its segments and is kept with the run", "[triaxial_run]") {
+  using Clock = std::chrono::steady_clock;
+  const TriaxialCase c = tiny_case("rigid");
+  const auto dir = fresh_dir("triaxial-wall-time");
+  const auto t0 = Clock::now();
+  const TriaxialSummary a = run_triaxial(c, quiet(dir, 3000));
+  REQUIRE_FALSE(a.finished);
+  CHECK(a.run_wall_seconds == a.wall_seconds);  // one segment so far
+  const double first = read_triaxial_checkpoint(dir / checkpoint_file_name).driver.wall_seconds;
+  CHECK(first > 0.0);
+  CHECK(first <= a.run_wall_seconds);  // checkpointed just before the summary
+  const TriaxialSummary b = resume_triaxial(dir, quiet(dir));
+  const auto t2 = Clock::now();
+  REQUIRE(b.finished);
+  CHECK(b.run_wall_seconds == Approx(first + b.wall_seconds).epsilon(1e-12));  // the earlier segment counted
+  const double total = read_triaxial_checkpoint(dir / checkpoint_file_name).driver.wall_seconds;
+  CHECK(total > b.wall_seconds - 1e-3);
+  CHECK(total <= std::chrono::duration<double>(t2 - t0).count());  // inside what a stopwatch outside saw
+  CHECK(total > first);
+  // Read back as a finished run: the same stored total, nothing ran.
+  const TriaxialSummary r = run_or_reuse_triaxial(c, quiet(dir));
+  CHECK(r.reused);
+  CHECK(r.run_wall_seconds == total);
+}
+
 TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
   TriaxialCase c = tiny_case("rigid");
   c.consolidation.max_steps = 300;  // far too few to reach sigma_3
@@ -300,6 +370,14 @@ TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
     CHECK_THAT(e.what(), Catch::Contains("run.timestep") && Catch::Contains("stable limit"));
   }
   CHECK_THROWS_AS(resume_triaxial(fresh_dir("triaxial-nothing"), quiet(fresh_dir("triaxial-nothing"))), flexmem::Error);
+  {  // a checkpoint of format 5 (a membrane's A0 from the backed-off cylinder) is refused naming what changed
+    const auto old = fresh_dir("triaxial-format-5");
+    std::filesystem::create_directories(old);
+    H5File::create((old / "checkpoint.h5").string()).write_attribute("/", "format", std::string("flexmem triaxial checkpoint 5"));
+    CHECK_THROWS_WITH(resume_triaxial(old, quiet(old)), Catch::Contains("consolidated cell's cross-section A0") &&
+                                                             Catch::Contains("backed off") && Catch::Contains("rerun the case"));
+    CHECK_THROWS_WITH(run_or_reuse_triaxial(tiny_case("ball"), quiet(old)), Catch::Contains("format 'flexmem triaxial checkpoint 5'"));
+  }
   {  // a checkpoint of the previous format (ball and FEM fields in /driver and /fem) is refused, not misread
     const auto old = fresh_dir("triaxial-old-checkpoint");
     std::filesystem::create_directories(old);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.hpp"
 #include "dem/membrane_pressure.hpp"
 #include "triaxial/run_detail.hpp"
 #include "triaxial/specimen_volume.hpp"
@@ -164,13 +165,18 @@ void MembraneBoundary::capture_by_platens() {
   }
 }
 
-// The platen servo reads sigma_1 on the basis of the history (the cell's cross-section before shearing),
-// not V / H, which the membrane sunk into the surface voids makes smaller than the rigid wall's.
+double MembraneBoundary::section_area() const {
+  if (!(ctx_.cell.consolidated_area > 0.0)) throw Error("membrane boundary installed before the specimen's consolidated cross-section was recorded");
+  return ctx_.cell.consolidated_area;
+}
+
+// The platen servo reads sigma_1 on the basis of the history (the consolidated cell's cross-section
+// before shearing), not V / H, which the membrane sunk into the surface voids makes smaller, nor the
+// cylinder's radius after it backed off in the handover (1.5-2.6 % more area at default size).
 void MembraneBoundary::update_platen_area() {
   dem::DemSystem& d = ctx_.dem;
-  const double r = wall_radius(d, ctx_.cell);
-  d.plane_wall(ctx_.cell.bottom).area = M_PI * r * r;
-  d.plane_wall(ctx_.cell.top).area = M_PI * r * r;
+  d.plane_wall(ctx_.cell.bottom).area = section_area();
+  d.plane_wall(ctx_.cell.top).area = section_area();
 }
 
 // Eq. 27 follower load, recomputed from the current positions every pressure_interval steps, on the

@@ -18,6 +18,9 @@ class MembraneBoundary : public LateralBoundary {
   void before_step(TriaxialStage s, std::int64_t stage_step) override;
   void before_row(TriaxialStage s) override;
   BoundaryVolumes volumes() const override;
+  // The consolidated cell's cross-section: the cylinder backs off while the membrane takes over, so
+  // its radius then is no longer the specimen's.
+  double section_area() const override;
   VoronoiVolume voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                               const CoreRegion& core) const override;
   double sigma3_measured(const BoundaryVolumes& volumes, double height) const override;

@@ -30,6 +30,11 @@ BoundaryVolumes RigidWall::volumes() const {
   return {a * h, a * h, a};
 }
 
+double RigidWall::section_area() const {
+  const double r = wall_radius(ctx_.dem, ctx_.cell);
+  return M_PI * r * r;
+}
+
 VoronoiVolume RigidWall::voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                                        const CoreRegion& core) const {
   const RigidCylinder wall{wall_radius(ctx_.dem, ctx_.cell)};

@@ -20,6 +20,8 @@ class RigidWall final : public LateralBoundary {
   double critical_time_step() override { return ctx_.dem.critical_time_step(); }
 
   BoundaryVolumes volumes() const override;
+  // pi R^2 of the cylinder where it is now (its servo moves it).
+  double section_area() const override;
   VoronoiVolume voronoi_cells(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                               const CoreRegion& core) const override;
   double sigma3_measured(const BoundaryVolumes& volumes, double height) const override;
