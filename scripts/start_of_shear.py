@@ -11,6 +11,16 @@ porosity, and on the first shearing row the measured over the applied sigma_3 an
 over the seeds, and each membrane's change minus the rigid wall's, paired by seed. With --at, the
 mean +- standard error per boundary of q, eps_v (both volumes) and the core porosity at those axial
 strains, read from DIR/ensemble.csv, and the paired differences from DIR/ensemble_differences.csv.
+With --stages, what the install and release stages did to the specimen (its particles, not its
+boundary): the core porosity and coordination at the end of consolidation, of the install stage
+and at the start of shearing, the platens' travel in the release stage, the mean radial
+displacement of the particles from the consolidated specimen to the start of shearing (core
+cylinder and outer layer), and, where the run has a snapshot at the start of shearing and at
+--strain (output.snapshot_strains), the eps_v of the particles' outer envelope over that window
+beside the Eq. 28 one: pi R_env^2 H, R_env the mean surface radius rho + a of the surface
+particles (at the start of shearing the outermost particle of each patch of the lateral surface,
+about 1.5 mean particle diameters square; the same particles followed to --strain), so the
+membrane draping further into the surface voids does not enter it.
 Plain-text (Markdown) tables.
 """
 import argparse
@@ -96,6 +106,104 @@ def start_table(out_dir, strain):
             print(f"| {b} − rigid | {fmt(*mean_se(eq), 3)} ({max(map(abs, eq)):.3f}) | {fmt(*mean_se(vo), 3)} ({max(map(abs, vo)):.3f}) |")
 
 
+def patches(a, R, H):
+    """(theta, z) patch counts of the lateral surface, each about 1.5 mean particle diameters square."""
+    d = 2.0 * float(np.mean(a))
+    return max(4, int(round(2 * np.pi * R / (1.5 * d)))), max(2, int(round(H / (1.5 * d))))
+
+
+def surface_particles(x, a, nt, nz):
+    """Index of the particle with the largest surface radius rho + a in each (theta, z) patch."""
+    rho = np.hypot(x[:, 0], x[:, 1])
+    it = (((np.arctan2(x[:, 1], x[:, 0]) + np.pi) / (2 * np.pi)) * nt).astype(int) % nt
+    z = x[:, 2]
+    iz = np.clip(((z - z.min()) / (z.max() - z.min()) * nz).astype(int), 0, nz - 1)
+    best = {}
+    for i, key in enumerate(zip(it, iz)):
+        if key not in best or rho[i] + a[i] > rho[best[key]] + a[best[key]]:
+            best[key] = i
+    return np.array(sorted(best.values()))
+
+
+def stage_rows(path):
+    rows = read_csv(path)
+    last = {}
+    for r in rows:
+        last.setdefault(r["stage"], []).append(r)
+    return last
+
+
+def stages_table(out_dir, strain):
+    import h5py  # only for --stages
+
+    folders = sorted(glob.glob(os.path.join(out_dir, "seed-*")), key=lambda p: int(re.sub(r"\D", "", os.path.basename(p))))
+    pct = f"{100 * strain:g} %"
+    print(f"\ninstall and release stages, per seed and boundary: core porosity and coordination consolidated → installed → "
+          f"start of shear; platen travel in release (% of H); mean radial displacement of the particles from the consolidated "
+          f"specimen to the start of shear, core cylinder / outer layer (µm, inward −); eps_v over the first {pct}: Eq. 28 / "
+          f"particles' outer envelope (%)\n")
+    print("| seed | boundary | core porosity | coordination | release ΔH/H | radial displacement core / outer | eps_v Eq. 28 / envelope |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    env = {}
+    for d in folders or [out_dir]:
+        seed = int(os.path.basename(d)[5:]) if folders else "run.seed"
+        cons_path = os.path.join(d, "consolidated", "checkpoint.h5")
+        if not os.path.exists(cons_path):
+            continue
+        with h5py.File(cons_path, "r") as c:
+            x0 = c["dem/particles/position"][()]
+            a0 = c["dem/particles/radius_mass_inertia"][:, 0]
+        for b in ORDER:
+            run = os.path.join(d, b)
+            if not os.path.exists(os.path.join(run, "triaxial.h5")) or not os.path.exists(os.path.join(run, "history.csv")):
+                continue
+            st = stage_rows(os.path.join(run, "history.csv"))
+            if "shear" not in st:
+                continue
+            cons, start = st["consolidate"][-1], st["shear"][0]
+            inst = st.get("install", [cons])[-1]
+            rel = st.get("release", [])
+            dh = 100 * (float(rel[-1]["height_m"]) / float(rel[0]["height_m"]) - 1) if rel else 0.0
+            with h5py.File(os.path.join(run, "triaxial.h5"), "r") as f:
+                x1 = f["shear_start/particles"][()]
+                n = len(x1)
+                x, a = x0[:n], a0[:n]
+                R = float(np.sqrt(float(cons["area_lab_m2"]) / np.pi))
+                rho0, rho1 = np.hypot(x[:, 0], x[:, 1]), np.hypot(x1[:, 0], x1[:, 1])
+                dmax = 2 * a.max()
+                core, outer = rho0 < R - 2 * dmax, rho0 > R - dmax
+                snaps = {round(float(g.attrs["axial_strain"]), 6): g for g in f["snapshots"].values()}
+                sh = st["shear"] + st.get("done", [])
+                ea = np.array([float(r["axial_strain"]) for r in sh])
+                hs = np.array([float(r["height_m"]) for r in sh])
+                ev = np.array([float(r["volumetric_strain"]) for r in sh])
+                e28 = 100 * (np.interp(strain, ea, ev) - ev[0]) if ea[-1] >= strain else float("nan")
+                ee = float("nan")
+                s0 = snaps.get(0.0)
+                s1 = next((g for e, g in snaps.items() if abs(e - strain) < 1e-4), None)
+                if s0 is not None and s1 is not None:
+                    H0, H1 = hs[0], float(np.interp(float(s1.attrs["axial_strain"]), ea, hs))
+                    p0, p1 = s0["particles/position"][()], s1["particles/position"][()]
+                    surf = surface_particles(p0, a, *patches(a, R, H0))  # followed from the start of shearing
+                    r0 = float(np.mean(np.hypot(p0[surf, 0], p0[surf, 1]) + a[surf]))
+                    r1 = float(np.mean(np.hypot(p1[surf, 0], p1[surf, 1]) + a[surf]))
+                    ee = 100 * (1 - r1 ** 2 * H1 / (r0 ** 2 * H0))
+                    env.setdefault(seed, {})[b] = (ee, e28)
+            cp = " → ".join(f"{float(r['core_porosity_voronoi']):.4f}" for r in (cons, inst, start))
+            co = " → ".join(f"{float(r['coordination']):.2f}" for r in (cons, inst, start))
+            print(f"| {seed} | {b} | {cp} | {co} | {dh:+.3f} | {1e6 * (rho1 - rho0)[core].mean():+.0f} / {1e6 * (rho1 - rho0)[outer].mean():+.0f} "
+                  f"| {e28:+.3f} / {ee:+.3f} |")
+    if any("rigid" in r for r in env.values()):
+        print(f"\nmembrane minus rigid wall, eps_v over the first {pct} (paired by seed, %): Eq. 28 / particles' outer envelope\n")
+        print("| boundary | Eq. 28 | envelope |")
+        print("| --- | --- | --- |")
+        for b in ORDER[1:]:
+            pairs = [(r[b][1] - r["rigid"][1], r[b][0] - r["rigid"][0]) for r in env.values() if b in r and "rigid" in r]
+            if pairs:
+                eq, en = zip(*pairs)
+                print(f"| {b} − rigid | {fmt(*mean_se(eq), 3)} ({max(map(abs, eq)):.3f}) | {fmt(*mean_se(en), 3)} ({max(map(abs, en)):.3f}) |")
+
+
 QUANTITIES = [("q", "_Pa", 1e-3, 1, "q (kPa)"), ("volumetric_strain", "", 100.0, 2, "eps_v Eq. 28 (%)"),
               ("volumetric_strain_voronoi", "", 100.0, 2, "eps_v Voronoi (%)"), ("core_porosity_voronoi", "", 1.0, 4, "core porosity")]
 
@@ -140,9 +248,12 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("dir", help="--out folder of flexmem compare --seeds")
     p.add_argument("--strain", type=float, default=0.002, help="axial strain of the start-of-shear window (default 0.002)")
+    p.add_argument("--stages", action="store_true", help="also the install and release stages and the particles' outer envelope (needs h5py)")
     p.add_argument("--at", default="", help="comma-separated axial strains for the ensemble table, e.g. 0.01,0.02,0.04")
     args = p.parse_args()
     start_table(args.dir, args.strain)
+    if args.stages:
+        stages_table(args.dir, args.strain)
     if args.at:
         at_table(args.dir, [float(s) for s in args.at.split(",")])
 
