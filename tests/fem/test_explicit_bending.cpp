@@ -8,25 +8,12 @@
 #include "fem/corotated_dkt.hpp"
 #include "fem/explicit_membrane.hpp"
 #include "fem/membrane_svk.hpp"
+#include "tests/support/flat_meshes.hpp"
 
 using namespace flexmem::fem;
 using Eigen::Vector3d;
 
 namespace {
-
-// Rectangle [0, L] x [0, W] in z = 0, nx x ny cells each split into two triangles.
-flexmem::meshes::SurfaceMesh rectangle(double L, double W, int nx, int ny) {
-  flexmem::meshes::SurfaceMesh mesh;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) mesh.nodes.emplace_back(L * i / nx, W * j / ny, 0.0);
-  auto id = [nx](int i, int j) { return j * (nx + 1) + i; };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return mesh;
-}
 
 ExplicitMembraneParams latex(bool bending) {
   ExplicitMembraneParams p;
@@ -50,7 +37,7 @@ double noise(int k) {
 
 TEST_CASE("explicit bending: off, the nodal forces are the SVK element forces summed in element order, bit for bit",
           "[fem][bending]") {
-  const auto mesh = rectangle(0.02, 0.01, 6, 3);
+  const auto mesh = flexmem::testing::flat_rectangle(0.02, 0.01, 6, 3);
   ExplicitMembrane m(mesh, latex(false));
   for (std::size_t k = 0; k < mesh.nodes.size(); ++k)
     m.positions()[k] += 1e-4 * Vector3d(noise(3 * k), noise(3 * k + 1), noise(3 * k + 2));
@@ -72,7 +59,7 @@ TEST_CASE("explicit bending: off, the nodal forces are the SVK element forces su
 
 TEST_CASE("explicit bending: a rigid rotation of a flat patch, nodes and rotations alike, gives no bending force",
           "[fem][bending]") {
-  const auto mesh = rectangle(0.01, 0.008, 4, 3);
+  const auto mesh = flexmem::testing::flat_rectangle(0.01, 0.008, 4, 3);
   ExplicitMembrane m(mesh, latex(true));
   const Eigen::Quaterniond Q(Eigen::AngleAxisd(1.1, Vector3d(0.3, -0.5, 0.8).normalized()));
   const Vector3d shift(0.4, -0.2, 0.7);
@@ -101,7 +88,7 @@ TEST_CASE("explicit bending: a plate bent to constant curvature carries D kappa"
   // D kappa^2 / 2 per area (kappa_yy = kappa_xy = 0), interior nodes in equilibrium, and the nodes
   // of the edge x = L transmit the plate moment m_xx = D kappa over the width W (about e_y).
   const double L = 0.012, W = 0.008, kappa = 0.05;  // 1/m: kappa L = 6e-4, nonlinearity ~ (kappa L)^2
-  const auto mesh = rectangle(L, W, 6, 4);
+  const auto mesh = flexmem::testing::flat_rectangle(L, W, 6, 4);
   const MembraneMaterial mat = latex(true).material;
   const double D = plate_rigidity(mat);
   std::vector<Vector3d> x = mesh.nodes;
@@ -142,7 +129,7 @@ TEST_CASE("explicit bending: undamped plate vibration conserves energy at fracti
   // Cantilever patch: edge x = 0 clamped (nodes held, rotations held), the rest free, started
   // from small random transverse velocities and spins. Velocity Verlet conserves a shadow energy:
   // the total (kinetic + strain) oscillates by O((omega dt)^2) but does not drift.
-  const auto mesh = rectangle(0.02, 0.01, 8, 4);
+  const auto mesh = flexmem::testing::flat_rectangle(0.02, 0.01, 8, 4);
   ExplicitMembrane m(mesh, latex(true));
   for (std::size_t k = 0; k < mesh.nodes.size(); ++k) {
     if (mesh.nodes[k].x() < 1e-12) {

@@ -6,25 +6,12 @@
 
 #include "fem/explicit_membrane.hpp"
 #include "core/error.hpp"
+#include "tests/support/flat_meshes.hpp"
 
 using namespace flexmem::fem;
 using Eigen::Vector3d;
 
 namespace {
-
-// Rectangle [0, L] x [0, W] in z = 0, nx x ny cells each split into two triangles.
-flexmem::meshes::SurfaceMesh rectangle(double L, double W, int nx, int ny) {
-  flexmem::meshes::SurfaceMesh mesh;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) mesh.nodes.emplace_back(L * i / nx, W * j / ny, 0.0);
-  auto id = [nx](int i, int j) { return j * (nx + 1) + i; };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return mesh;
-}
 
 ExplicitMembraneParams latex(double damping_rate) {
   ExplicitMembraneParams p;
@@ -39,7 +26,7 @@ ExplicitMembraneParams latex(double damping_rate) {
 TEST_CASE("explicit membrane: damped relaxation of a strip in tension reaches F L / (E W t)", "[fem][explicit]") {
   const double L = 0.02, W = 0.01, F = 0.002;  // N: strain F / (E W t) = 5.3e-4
   const int nx = 10, ny = 5;
-  const auto mesh = rectangle(L, W, nx, ny);
+  const auto mesh = flexmem::testing::flat_rectangle(L, W, nx, ny);
   // Either damping must leave the static answer alone: viscous (mass-proportional) or Cundall local.
   const bool local = GENERATE(false, true);
   ExplicitMembraneParams params = latex(local ? 0.0 : 6000.0);
@@ -77,7 +64,7 @@ TEST_CASE("explicit membrane: damped relaxation of a strip in tension reaches F 
 }
 
 TEST_CASE("explicit membrane: total energy is conserved without damping", "[fem][explicit]") {
-  const auto mesh = rectangle(0.02, 0.02, 8, 8);
+  const auto mesh = flexmem::testing::flat_rectangle(0.02, 0.02, 8, 8);
   ExplicitMembrane membrane(mesh, latex(0.0));
   // Boundary held; interior nodes get a smooth in-plane velocity field.
   for (int j = 0; j <= 8; ++j)
@@ -106,7 +93,7 @@ TEST_CASE("explicit membrane: total energy is conserved without damping", "[fem]
 }
 
 TEST_CASE("explicit membrane: a collapsed element is reported with its id", "[fem][explicit]") {
-  const auto mesh = rectangle(0.01, 0.01, 2, 2);
+  const auto mesh = flexmem::testing::flat_rectangle(0.01, 0.01, 2, 2);
   ExplicitMembrane membrane(mesh, latex(0.0));
   CHECK_NOTHROW(membrane.check_elements(0));
   CHECK(membrane.folded_elements() == 0);
@@ -116,7 +103,7 @@ TEST_CASE("explicit membrane: a collapsed element is reported with its id", "[fe
 }
 
 TEST_CASE("explicit membrane: folded elements are counted, a turned-over sheet is not an error", "[fem][explicit]") {
-  const auto mesh = rectangle(0.01, 0.01, 2, 2);
+  const auto mesh = flexmem::testing::flat_rectangle(0.01, 0.01, 2, 2);
   ExplicitMembrane membrane(mesh, latex(0.0));
   // Rigid rotation by pi about the x axis: every normal reverses, nothing is strained.
   for (auto& x : membrane.positions()) x = Vector3d(x.x(), -x.y(), -x.z());
@@ -126,7 +113,7 @@ TEST_CASE("explicit membrane: folded elements are counted, a turned-over sheet i
 }
 
 TEST_CASE("explicit membrane: invalid parameters name the key", "[fem][explicit]") {
-  const auto mesh = rectangle(0.01, 0.01, 2, 2);
+  const auto mesh = flexmem::testing::flat_rectangle(0.01, 0.01, 2, 2);
   ExplicitMembraneParams p = latex(0.0);
   p.mass_scaling = 0.5;
   CHECK_THROWS_WITH(ExplicitMembrane(mesh, p), Catch::Contains("mass_scaling"));

@@ -1,11 +1,26 @@
 #pragma once
-// Flat triangulated test surfaces in z = 0 shared by the coupling tests.
+// Flat triangulated test surfaces in z = 0 shared by the coupling and FEM tests.
 #include <cmath>
 #include <vector>
 
 #include "meshes/surface_mesh.hpp"
 
 namespace flexmem::testing {
+
+// Rectangle [0, L] x [0, W] in z = 0, nx x ny cells each split into two triangles along the
+// diagonal from (i, j) to (i + 1, j + 1). Nodes (i, j) have id j * (nx + 1) + i.
+inline meshes::SurfaceMesh flat_rectangle(double L, double W, int nx, int ny) {
+  meshes::SurfaceMesh mesh;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) mesh.nodes.emplace_back(L * i / nx, W * j / ny, 0.0);
+  auto id = [nx](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return mesh;
+}
 
 // Triangular lattice (spacing a), rows alternately shifted by a/2: every interior vertex is
 // shared by 6 triangles. Nodes (i, j) have id j * columns + i.
