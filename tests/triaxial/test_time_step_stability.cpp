@@ -235,6 +235,25 @@ DemSystem cubic_block(int n, double beta, std::vector<Link>* links = nullptr) {
   return sys;
 }
 
+// Undamped explicit membrane from the state `start` sets, 4000 steps at f x its estimate: does
+// the energy pass 10^4 x its start?
+template <class Start>
+bool membrane_energy_grows(const meshes::SurfaceMesh& mesh, const fem::ExplicitMembraneParams& params, double f,
+                           const Start& start) {
+  fem::ExplicitMembrane mem(mesh, params);
+  start(mem);
+  const double dt = f * mem.critical_time_step();
+  const double e0 = mem.kinetic_energy();
+  mem.compute_forces();
+  for (int k = 0; k < 4000; ++k) {
+    mem.begin_step(dt);
+    const double strain = mem.compute_forces();
+    mem.end_step(dt);
+    if (!(mem.kinetic_energy() + strain < 1e4 * e0)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 TEST_CASE("stability: one sphere between two walls, damped, against the closed form", "[triaxial][time_step][stability]") {
@@ -342,18 +361,10 @@ TEST_CASE("stability: FEM membrane (SVK triangles, lumped mass), against M^-1 K"
   fem::ExplicitMembraneParams params;
   params.density = 2000.0;
   auto grows = [&](double f) {
-    fem::ExplicitMembrane mem(mesh, params);
-    for (std::size_t k = 0; k < mem.velocities().size(); ++k) mem.velocities()[k] = 1e-6 * Eigen::Vector3d(noise(2 * k), noise(2 * k + 1), 0.0);
-    const double dt = f * mem.critical_time_step();
-    const double e0 = mem.kinetic_energy();
-    mem.compute_forces();
-    for (int k = 0; k < 4000; ++k) {
-      mem.begin_step(dt);
-      const double strain = mem.compute_forces();
-      mem.end_step(dt);
-      if (!(mem.kinetic_energy() + strain < 1e4 * e0)) return true;
-    }
-    return false;
+    return membrane_energy_grows(mesh, params, f, [](fem::ExplicitMembrane& mem) {
+      for (std::size_t k = 0; k < mem.velocities().size(); ++k)
+        mem.velocities()[k] = 1e-6 * Eigen::Vector3d(noise(2 * k), noise(2 * k + 1), 0.0);
+    });
   };
   // Independent limit: assembled tangent stiffness at the reference state, lumped masses rho t A / 3.
   const fem::ExplicitMembrane mem(mesh, params);
@@ -391,21 +402,12 @@ TEST_CASE("stability: FEM membrane with DKT bending (nodal rotations, rotary ine
     params.material.thickness = thickness;
     params.bending = true;
     auto grows = [&](double f) {
-      fem::ExplicitMembrane mem(mesh, params);
-      for (std::size_t k = 0; k < mem.velocities().size(); ++k) {
-        mem.velocities()[k] = 1e-6 * Eigen::Vector3d(noise(5 * k), noise(5 * k + 1), noise(5 * k + 2));
-        mem.spins()[k] = 1e-3 * Eigen::Vector3d(noise(5 * k + 3), noise(5 * k + 4), 0.0);
-      }
-      const double dt = f * mem.critical_time_step();
-      const double e0 = mem.kinetic_energy();
-      mem.compute_forces();
-      for (int k = 0; k < 4000; ++k) {
-        mem.begin_step(dt);
-        const double strain = mem.compute_forces();
-        mem.end_step(dt);
-        if (!(mem.kinetic_energy() + strain < 1e4 * e0)) return true;
-      }
-      return false;
+      return membrane_energy_grows(mesh, params, f, [](fem::ExplicitMembrane& mem) {
+        for (std::size_t k = 0; k < mem.velocities().size(); ++k) {
+          mem.velocities()[k] = 1e-6 * Eigen::Vector3d(noise(5 * k), noise(5 * k + 1), noise(5 * k + 2));
+          mem.spins()[k] = 1e-3 * Eigen::Vector3d(noise(5 * k + 3), noise(5 * k + 4), 0.0);
+        }
+      });
     };
     // Independent limit: SVK tangent plus the DKT stiffness (w = u_z, theta_x, theta_y in the element
     // axes) assembled on 6 dofs per node, lumped masses rho t A / 3 and the membrane's rotary inertias.
