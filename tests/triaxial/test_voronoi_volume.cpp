@@ -94,20 +94,30 @@ double enclosed_volume(const std::vector<Vector3d>& x, const Triangles& tris, do
   return v;
 }
 
+// Simple cubic lattice (spacing a, n x n x m points, radius r) in a square tube of half width
+// n a / 2 whose quad diagonals pass through lattice rows (rays through facet edges).
+struct CubicLatticeInTube {
+  double a, r, half, height;
+  std::vector<Vector3d> nodes, centres;
+  Triangles tris;
+  std::vector<double> radii;
+};
+
+CubicLatticeInTube cubic_lattice_in_tube(double a, double r, int n, int m) {
+  CubicLatticeInTube t{a, r, 0.5 * n * a, m * a, {}, {}, {}, {}};
+  square_tube(t.half, -a, t.height + a, n / 2, m / 2 + 1, t.nodes, t.tris);
+  for (int k = 0; k < m; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) t.centres.emplace_back((i + 0.5) * a - t.half, (j + 0.5) * a - t.half, (k + 0.5) * a);
+  t.radii.assign(t.centres.size(), r);
+  return t;
+}
+
 }  // namespace
 
 TEST_CASE("voronoi volume: simple cubic lattice, every cell a^3", "[voronoi_volume]") {
   const double a = 0.002, r = 0.0009;
-  const int n = 8, m = 10;  // lattice points across and up
-  const double half = 0.5 * n * a, height = m * a;
-  std::vector<Vector3d> nodes, centres;
-  Triangles tris;
-  // Diagonals of the 2a x 2a quads pass through lattice rows: rays through facet edges.
-  square_tube(half, -a, height + a, n / 2, m / 2 + 1, nodes, tris);
-  for (int k = 0; k < m; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) centres.emplace_back((i + 0.5) * a - half, (j + 0.5) * a - half, (k + 0.5) * a);
-  const std::vector<double> radii(centres.size(), r);
+  const auto [_a, _r, half, height, nodes, centres, tris, radii] = cubic_lattice_in_tube(a, r, 8, 10);  // 8 x 8 x 10 points
   // Core: the 12 columns at (|x|, |y|) = (a/2, a/2), (a/2, 3a/2), (3a/2, a/2) (not (3a/2, 3a/2):
   // 4.5 a^2 > 1.6^2 a^2) and the 4 rows z = 3.5a .. 6.5a inside [3a, 7a].
   const CoreRegion core{1.6 * a, 0.3 * height, 0.7 * height};
@@ -125,15 +135,7 @@ TEST_CASE("voronoi volume: simple cubic lattice, every cell a^3", "[voronoi_volu
 TEST_CASE("voronoi volume: core cells only", "[voronoi_volume]") {
   // The simple cubic lattice of the test above in a square tube: the 48 core cells are a^3 each.
   const double a = 0.002, r = 0.0009;
-  const int n = 8, m = 10;
-  const double half = 0.5 * n * a, height = m * a;
-  std::vector<Vector3d> nodes, centres;
-  Triangles tris;
-  square_tube(half, -a, height + a, n / 2, m / 2 + 1, nodes, tris);
-  for (int k = 0; k < m; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) centres.emplace_back((i + 0.5) * a - half, (j + 0.5) * a - half, (k + 0.5) * a);
-  const std::vector<double> radii(centres.size(), r);
+  const auto [_a, _r, half, height, nodes, centres, tris, radii] = cubic_lattice_in_tube(a, r, 8, 10);
   CoreRegion core{1.6 * a, 0.3 * height, 0.7 * height};
   core.cells_only = true;
   const auto v = voronoi_volume(centres, radii, 0.0, height, ContactSurface{tris, nodes, 0.0}, core, true);
