@@ -53,7 +53,7 @@ class Reader {
 // (1.5-2.6 % too large), format 4 had no A0, format 3 no Voronoi reference volume; format 2 kept ball
 // and FEM fields in /driver and /fem instead of the boundary's state in /boundary.
 constexpr const char* checkpoint_format = "flexmem triaxial checkpoint 6";
-constexpr std::size_t driver_scalars = 23;
+constexpr std::size_t driver_scalars = 22;
 
 // What changed since an older format, for the refusal.
 std::string changed_since(const std::string& format) {
@@ -69,7 +69,7 @@ void write_driver(io::H5File& f, const std::string& g, const TriaxialDriverState
   r << double(static_cast<int>(d.stage)) << double(d.stage_start) << d.dt << double(c.specimen) << double(c.mat_specimen)
     << double(c.mat_platen) << double(c.mat_cylinder) << double(c.mat_membrane) << double(c.bottom) << double(c.top)
     << double(c.cylinder) << d.growth_scale << d.H0 << d.V0 << d.V0_radial << d.next_output << double(d.next_snapshot)
-    << d.consolidated_porosity << d.consolidated_coordination << d.V0_voronoi << d.A0
+    << d.consolidated_porosity << d.consolidated_coordination << d.V0_voronoi
     << c.consolidated_area << d.wall_seconds;
   r.write(f, g + "/scalars");
   f.write(g + "/final_radius", d.final_radius);
@@ -89,7 +89,6 @@ TriaxialDriverState read_driver(const io::H5File& f, const std::string& g) {
   d.consolidated_porosity = r.next();
   d.consolidated_coordination = r.next();
   d.V0_voronoi = r.next();
-  d.A0 = r.next();
   c.consolidated_area = r.next();
   d.wall_seconds = r.next();
   d.final_radius = f.read_doubles(g + "/final_radius");

@@ -26,7 +26,6 @@ struct TriaxialDriverState {
   std::vector<double> final_radius;  // m, specimen radii after expansion
   double H0 = 0.0, V0 = 0.0, V0_radial = 0.0;  // references of Eqs. 30-31 (start of shearing)
   double V0_voronoi = 0.0;                     // m^3, the Voronoi total then
-  double A0 = 0.0;                             // m^2, the specimen's cross-section then (lab area correction)
   double next_output = 0.0;      // axial strain of the next history row
   int next_snapshot = 0;
   double consolidated_porosity = 0.0, consolidated_coordination = 0.0;

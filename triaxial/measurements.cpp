@@ -59,7 +59,7 @@ VoronoiVolume TriaxialRun::voronoi_cells() {
 // A0). For a membrane the volume it sinks into the surface voids before shearing drops out.
 double TriaxialRun::lab_area(double volume, double height) const {
   const bool sheared = st_.stage == TriaxialStage::shear || st_.stage == TriaxialStage::done;
-  if (sheared) return st_.A0 * (volume / st_.V0) * (st_.H0 / height);
+  if (sheared) return st_.cell.consolidated_area * (volume / st_.V0) * (st_.H0 / height);  // A0: one for every boundary
   return boundary_->section_area();
 }
 

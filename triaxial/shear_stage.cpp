@@ -23,7 +23,6 @@ void TriaxialRun::begin_shear() {
   st_.V0 = vol.divergence;
   st_.V0_radial = vol.radial;
   st_.V0_voronoi = voronoi_cells().total;
-  st_.A0 = st_.cell.consolidated_area;  // one A0 for every boundary of this specimen
   st_.next_output = 0.0;
   st_.next_snapshot = 0;
 }

@@ -311,7 +311,7 @@ TEST_CASE("triaxial run: every boundary of one consolidated specimen shears on t
     const auto dir = fresh_dir(std::string("triaxial-a0-") + boundary);
     REQUIRE(continue_consolidated(consolidated, bc, quiet(dir)).finished);
     const TriaxialCheckpoint done = read_triaxial_checkpoint(dir / checkpoint_file_name);
-    CHECK(done.driver.A0 == Approx(A0).epsilon(1e-14));
+    CHECK(done.driver.cell.consolidated_area == Approx(A0).epsilon(1e-14));
     const TriaxialRecord rec = read_run(dir);
     const HistoryRow* start = first_shear_row(rec);
     REQUIRE(start != nullptr);
