@@ -21,9 +21,7 @@ void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_hel
 
 triaxial::TriaxialCase load_case(const CaseOptions& o) {
   const std::vector<triaxial::CaseOverride> overrides = triaxial::parse_case_overrides(o.set);
-  triaxial::TriaxialCase c = o.case_file.empty() ? triaxial::parse_triaxial_case("", "", overrides)
-                                                 : triaxial::read_triaxial_case(o.case_file, overrides);
-  if (o.quick) c = triaxial::quick_variant(c);
+  triaxial::TriaxialCase c = triaxial::load_triaxial_case(o.case_file, overrides, o.quick);
   if (o.threads >= 0) c.run.threads = o.threads;
   return c;
 }

@@ -544,8 +544,11 @@ toml::table with_base_files(toml::table root, const std::string& source_name, st
 
 }  // namespace
 
-TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
-                                 const std::vector<CaseOverride>& overrides) {
+namespace {
+
+// The case as read and overridden, not yet validated.
+TriaxialCase parse_unchecked(const std::string& toml_text, const std::string& source_name,
+                             const std::vector<CaseOverride>& overrides) {
   std::vector<std::string> chain;
   toml::table root = with_base_files(parse_toml(toml_text, source_name), source_name, chain);
   TriaxialCase c = default_triaxial_case();
@@ -576,12 +579,29 @@ TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string
       assign(c, *p, node);
     }
   }
+  return c;
+}
+
+}  // namespace
+
+TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
+                                 const std::vector<CaseOverride>& overrides) {
+  TriaxialCase c = parse_unchecked(toml_text, source_name, overrides);
   validate(c);
   return c;
 }
 
 TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides) {
   return parse_triaxial_case(read_text(path, "case file"), path.string(), overrides);
+}
+
+TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides, bool quick) {
+  TriaxialCase c = path.empty() ? parse_unchecked("", "", overrides)
+                                : parse_unchecked(read_text(path, "case file"), path.string(), overrides);
+  // --quick derives the history interval and the snapshots from the final strain: check them as it sets them.
+  if (quick) c = quick_variant(c);
+  validate(c);
+  return c;
 }
 
 std::string to_toml(const TriaxialCase& c) {

@@ -178,6 +178,11 @@ TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::ve
 TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
                                  const std::vector<CaseOverride>& overrides = {});
 
+// The command line's case: the file (the built-in default when path is empty) with the overrides,
+// made into the --quick variant if asked, then validated (so `--quick --set
+// test.final_axial_strain=0.002` is checked with the history interval --quick derives from it).
+TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides, bool quick);
+
 // Range and consistency checks (also for cases built in code); throws flexmem::Error.
 void validate(const TriaxialCase& c);
 

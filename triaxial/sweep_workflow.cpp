@@ -28,10 +28,7 @@ std::string group_folder(std::size_t k) { return "g" + std::to_string(k); }
 
 TriaxialCase read_case(const SweepOptions& o, const std::vector<std::string>& set) {
   const std::vector<CaseOverride> overrides = parse_case_overrides(set);
-  TriaxialCase c = o.case_file.empty() ? parse_triaxial_case("", "", overrides) : read_triaxial_case(o.case_file, overrides);
-  if (o.quick) c = quick_variant(c);
-  validate(c);
-  return c;
+  return load_triaxial_case(o.case_file, overrides, o.quick);
 }
 
 }  // namespace

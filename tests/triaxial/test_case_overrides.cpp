@@ -80,3 +80,20 @@ TEST_CASE("case overrides: bad keys and values are errors naming the override", 
   e = error_of("[membrane]\npoisson = 0.7\n", {"membrane.thickness=0.6e-3"});  // outside (-1, 0.5)
   CHECK(contains(e, "case.toml:2:"));
 }
+
+TEST_CASE("case overrides with --quick: the strain keys --quick derives are checked as it sets them", "[triaxial_case][overrides]") {
+  // A final strain of 0.002 equals the default history interval (0.002): refused without --quick ...
+  CHECK_THROWS_AS(load_triaxial_case("", parse_case_overrides({"test.final_axial_strain=0.002"}), false), flexmem::Error);
+  // ... and run with it: --quick writes 15 rows over the final strain, 0.002 / 15, and snapshots at 0 and the end.
+  const TriaxialCase q = load_triaxial_case("", parse_case_overrides({"test.final_axial_strain=0.002"}), true);
+  CHECK(q.test.final_axial_strain == 0.002);
+  CHECK(q.output.strain_interval == Approx(0.002 / 15.0).epsilon(1e-15));
+  CHECK(q.output.snapshot_strains == std::vector<double>{0.0, 0.002});
+  // A value out of range is still refused with --quick, naming the override.
+  try {
+    load_triaxial_case("", parse_case_overrides({"test.final_axial_strain=-0.1"}), true);
+    FAIL("a negative final strain was accepted");
+  } catch (const flexmem::Error& e) {
+    CHECK(contains(e.what(), "--set test.final_axial_strain=-0.1"));
+  }
+}
