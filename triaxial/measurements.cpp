@@ -37,11 +37,7 @@ VoronoiVolume TriaxialRun::voronoi_cells() {
   const double radius = 0.5 * case_.specimen.diameter, d_max = 2.0 * case_.specimen.radius_max;
   try {
     // A specimen narrower than 4 d_max (the --quick ones) has no core region: porosity NaN.
-    CoreRegion core = radius > 2.0 * d_max ? default_core_region(radius, bottom_z(), top_z(), d_max) : CoreRegion{};
-    // Before shearing only the core's cells: the total of all cells is the container's volume (the
-    // cells tile it), which the Eq. 28 column already holds, and the cells along the lateral closure
-    // are most of the cost. Shearing rows and V0 get the whole tessellation.
-    core.cells_only = !(st_.stage == TriaxialStage::shear || st_.stage == TriaxialStage::done);
+    const CoreRegion core = radius > 2.0 * d_max ? default_core_region(radius, bottom_z(), top_z(), d_max) : CoreRegion{};
     return boundary_->voronoi_cells(centres, radii, core);
   } catch (const Error& e) {
     if (!voronoi_noted_) note("warning: no Voronoi volume from step " + std::to_string(sys_->step_count()) + " on: " + e.what());

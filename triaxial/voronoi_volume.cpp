@@ -42,11 +42,16 @@ class PolygonWall final : public voro::wall {
  private:
   template <class Cell>
   bool cut(Cell& c, double x, double y) {
+    // The side facing the centre first: it brings the cell's far vertices (the uncut cell reaches
+    // the container's box) back to the wall, so the span below covers only the sides that cut.
+    const double theta = std::atan2(y, x);
+    const long sides = static_cast<long>(normals_.size());
+    const long facing = static_cast<long>(std::lround(theta / step_));
+    if (!cut_side(c, x, y, facing)) return false;
     // Side k cuts the cell where a vertex at (rho, phi) has rho cos(k step - phi) > radius: only
     // within acos(radius / rho) of that vertex's angle.
     std::vector<double> v;
     c.vertices(x, y, 0.0, v);
-    const double theta = std::atan2(y, x);
     double lo = INFINITY, hi = -INFINITY;  // angles relative to theta
     for (std::size_t i = 0; i < v.size(); i += 3) {
       const double rho = std::hypot(v[i], v[i + 1]);
@@ -57,15 +62,21 @@ class PolygonWall final : public voro::wall {
       hi = std::max(hi, phi + spread);
     }
     if (lo > hi) return true;  // the cell lies inside the inscribed circle
-    const long sides = static_cast<long>(normals_.size());
     const long first = static_cast<long>(std::ceil((theta + lo) / step_));
     const long count = std::min(static_cast<long>(std::floor((theta + hi) / step_)) - first + 1, sides);
     for (long k = first; k < first + count; ++k) {
-      const Eigen::Vector2d& n = normals_[((k % sides) + sides) % sides];
-      const double height = radius_ - n.x() * x - n.y() * y;  // of the side's plane above the centre
-      if (!c.nplane(n.x(), n.y(), 0.0, 2.0 * height, kWallId)) return false;
+      if ((k - facing) % sides == 0) continue;  // cut already
+      if (!cut_side(c, x, y, k)) return false;
     }
     return true;
+  }
+
+  template <class Cell>
+  bool cut_side(Cell& c, double x, double y, long k) {
+    const long sides = static_cast<long>(normals_.size());
+    const Eigen::Vector2d& n = normals_[((k % sides) + sides) % sides];
+    const double height = radius_ - n.x() * x - n.y() * y;  // of the side's plane above the centre
+    return c.nplane(n.x(), n.y(), 0.0, 2.0 * height, kWallId);
   }
 
   double radius_, step_;
@@ -411,7 +422,6 @@ VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<do
         int k = 0;
         if (loop.start()) do {
             if (k++ % team != me) continue;
-            if (core.cells_only && !(core.defined() && in_core(core, centres[loop.pid()]))) continue;
             double x, y, z;
             loop.pos(x, y, z);
             if (con.compute_cell(cell, loop)) volume[loop.pid()] = cell_volume(cell, Point(x, y, z)) * unit * unit * unit;
@@ -442,12 +452,7 @@ VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<do
   } else {
     out.core_porosity = 1.0 - out.core_solid / out.core_cells;
   }
-  if (core.cells_only) {
-    out.total = std::numeric_limits<double>::quiet_NaN();
-    if (with_cell_volumes) out.cell_volumes.assign(n, out.total);
-  } else if (with_cell_volumes) {
-    out.cell_volumes = std::move(volume);
-  }
+  if (with_cell_volumes) out.cell_volumes = std::move(volume);
   return out;
 }
 

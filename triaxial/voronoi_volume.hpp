@@ -38,14 +38,11 @@ struct ContactSurface {
 };
 
 // The region whose Voronoi porosity is reported: a cylinder around the z axis. The default (radius
-// 0) is no core: the porosity comes back NaN. With `cells_only`, only the cells of the particles
-// centred in the core are computed (the same cells, bit for bit, as in the whole tessellation):
-// the core porosity at a fraction of the cost, the total (and cell_volumes) NaN.
+// 0) is no core: the porosity comes back NaN.
 struct CoreRegion {
   double radius = 0.0;  // m
   double z_lo = 0.0;    // m
   double z_hi = 0.0;    // m
-  bool cells_only = false;
   bool defined() const { return radius != 0.0; }
 };
 

@@ -134,15 +134,12 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   // The rigid wall's servo keeps sigma_3 while shearing.
   CHECK(rec.history.back().wall_stress_lateral == Approx(target).epsilon(0.15));
   CHECK(rec.history.back().q > 0.0);
-  // Voronoi cells tile the walled cylinder: their total is pi R^2 H (to the 4096-gon's 2e-7), and
-  // while shearing the core's cells hold its spheres at a porosity between dense and loose packing.
-  // Before shearing the rows compute the core's cells only: no total.
+  // Voronoi cells tile the walled cylinder in every row, from the generation on: their total is
+  // pi R^2 H (to the 4096-gon's 2e-7), and while shearing the core's cells hold its spheres at a
+  // porosity between dense and loose packing.
   for (const HistoryRow& r : rec.history) {
-    if (r.stage != TriaxialStage::shear) {
-      CHECK(std::isnan(r.volume_voronoi));
-      continue;
-    }
     CHECK(r.volume_voronoi == Approx(r.volume_divergence).epsilon(1e-6));
+    if (r.stage != TriaxialStage::shear) continue;
     CHECK(r.core_porosity_voronoi > 0.3);
     CHECK(r.core_porosity_voronoi < 0.7);
   }

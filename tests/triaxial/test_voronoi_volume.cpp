@@ -132,35 +132,6 @@ TEST_CASE("voronoi volume: simple cubic lattice, every cell a^3", "[voronoi_volu
   CHECK(v.core_porosity == Approx(0.6182965).epsilon(1e-6));  // 1 - (4/3) pi 0.45^3
 }
 
-TEST_CASE("voronoi volume: core cells only", "[voronoi_volume]") {
-  // The simple cubic lattice of the test above in a square tube: the 48 core cells are a^3 each.
-  const double a = 0.002, r = 0.0009;
-  const auto [_a, _r, half, height, nodes, centres, tris, radii] = cubic_lattice_in_tube(a, r, 8, 10);
-  CoreRegion core{1.6 * a, 0.3 * height, 0.7 * height};
-  core.cells_only = true;
-  const auto v = voronoi_volume(centres, radii, 0.0, height, ContactSurface{tris, nodes, 0.0}, core, true);
-  CHECK(std::isnan(v.total));
-  REQUIRE(v.cell_volumes.size() == centres.size());
-  CHECK(std::isnan(v.cell_volumes.front()));
-  CHECK(v.core_particles == 12 * 4);
-  CHECK(v.core_cells == Approx(v.core_particles * a * a * a).epsilon(1e-12));
-  CHECK(v.core_porosity == Approx(1.0 - sphere_volume(r) / (a * a * a)).epsilon(1e-12));
-
-  // Random spheres in the rigid wall: the core cells are the ones the whole tessellation computes.
-  const double R = 0.02, H = 0.04;
-  const Spheres s = random_spheres(500, 0.001, 0.0016, R, H, 7);
-  CoreRegion disc = default_core_region(R, 0.0, H, 0.0032);
-  const auto all = voronoi_volume(s.centres, s.radii, 0.0, H, RigidCylinder{R}, disc);
-  disc.cells_only = true;
-  for (int threads : {1, 2}) {
-    const auto part = voronoi_volume(s.centres, s.radii, 0.0, H, RigidCylinder{R}, disc, false, threads);
-    CHECK(std::isnan(part.total));
-    CHECK(part.core_particles == all.core_particles);
-    CHECK(part.core_cells == all.core_cells);
-    CHECK(part.core_porosity == all.core_porosity);
-  }
-}
-
 TEST_CASE("voronoi volume: random spheres in the rigid wall tile its polygon", "[voronoi_volume]") {
   const double R = 0.02, H = 0.04;
   const Spheres s = random_spheres(500, 0.001, 0.0016, R, H, 7);
