@@ -58,9 +58,8 @@ void run_bench(const BenchOptions& o) {
 
 }  // namespace
 
-void add_bench_command(CLI::App& app) {
+void add_bench_options(CLI::App* c) {
   auto o = std::make_shared<BenchOptions>();
-  CLI::App* c = app.add_subcommand("bench", "Run a DEM peer benchmark workload (W1 lattice, W2 settle)");
   c->add_option("workload", o->workload, "lattice (W1) or settle (W2)")
       ->required()
       ->check(CLI::IsMember({"lattice", "settle"}));
@@ -68,6 +67,10 @@ void add_bench_command(CLI::App& app) {
   c->add_option("--steps", o->steps, "time steps (default 5000 lattice, 20000 settle)")->check(CLI::Range(1, 100000000));
   c->add_option("--data", o->data, "particle data file (default data/w1.data or data/w2.data)");
   c->callback([o] { run_bench(*o); });
+}
+
+void add_bench_command(CLI::App& app) {
+  add_bench_options(app.add_subcommand("bench", "Run a DEM peer benchmark workload (W1 lattice, W2 settle)"));
 }
 
 }  // namespace flexmem::apps

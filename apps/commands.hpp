@@ -8,6 +8,7 @@ namespace flexmem::apps {
 
 void add_mesh_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_bench_options(CLI::App* command);  // the bench workload's arguments, also of flexmem-bench
 void add_stiffness_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
 void add_convergence_command(CLI::App& app);

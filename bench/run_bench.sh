@@ -5,7 +5,8 @@
 # Prints per workload and thread count the median particle-steps/s of each code (whole-process
 # wall time, as bench/peers/run_peers.sh), the ratios flexmem/peer, the peak memory per
 # particle, the end-of-run check (pair contacts, kinetic energy) and the machine load.
-# Environment: FLEXMEM=path/to/flexmem (default build-bench/apps/flexmem, built if missing),
+# Environment: FLEXMEM=path/to/flexmem (default build-bench/apps/flexmem, built if missing; the
+#   runs use the flexmem-bench beside it, or FLEXMEM_BENCH=path),
 #   REPEATS=3, THREADS="1 2", WORKLOADS="w1 w2", CODES="flexmem lammps liggghts" (add yade: slow),
 #   W1_STEPS=5000, W2_STEPS=20000, WORK_DIR=scratch folder (default: a new temporary one).
 set -u
@@ -33,7 +34,7 @@ for rep in $(seq 1 "$REPEATS"); do
     for t in $THREADS; do
       for c in $CODES; do
         case $c in
-          flexmem)  cmd=("$FLEXMEM" bench $sub --threads "$t" --steps "$steps" --data data/$w.data) ;;
+          flexmem)  cmd=("$FLEXMEM_BENCH" $sub --threads "$t" --steps "$steps" --data data/$w.data) ;;
           lammps)   cmd=(lmp -in lammps/$w.in -var steps "$steps" -log none -nocite)
                     [ "$t" -gt 1 ] && cmd=("${mpi[@]}" "$t" "${cmd[@]}") ;;
           liggghts) cmd=(liggghts -in liggghts/$w.in -var steps "$steps" -log none -nocite)

@@ -22,7 +22,8 @@ function(flexmem_test_folder folder library)
     add_dependencies(test_${folder} flexmem)  # the triaxial chapter runs its seeds with the real binary
   endif()
   if(folder STREQUAL "apps")
-    add_dependencies(test_${folder} flexmem)  # the CLI tests run the real binary
+    add_dependencies(test_${folder} flexmem flexmem-bench)  # the CLI tests run the real binaries
+    target_compile_definitions(test_${folder} PRIVATE FLEXMEM_BENCH_BINARY="$<TARGET_FILE:flexmem-bench>")
     if(FLEXMEM_SANITIZE)
       target_compile_definitions(test_${folder} PRIVATE FLEXMEM_SANITIZED_BUILD=1)  # skips the minutes-long report run
     endif()
