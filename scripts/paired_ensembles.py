@@ -2,7 +2,7 @@
 """Two `flexmem compare --seeds` ensembles that differ in one setting, compared seed by seed.
 
     /usr/bin/python3 scripts/paired_ensembles.py A_DIR B_DIR [--labels A,B] [--at 0.002,0.01,0.02,0.04,0.06]
-        [--boundaries rigid,ball,fem]
+        [--boundaries rigid,ball,fem] [--rigid-from DIR]
 
 A_DIR and B_DIR are --out folders of `flexmem compare CASE --seeds ...` (DIR/seed-<n>/<boundary>/history.csv,
 DIR/seed-<n>/consolidated/history.csv) over the same seeds. Each run's shearing rows are read and linearly
@@ -11,7 +11,9 @@ sqrt(n)) over the seeds of q, eps_v (Eq. 28 and Voronoi volumes), the barrelling
 ensemble, and B - A paired by seed (same seed, same packing generator); the peak q, its axial strain, the largest
 barrelling and its growth from the first shearing row, and the porosity at the end of consolidation. Then for each
 membrane the gap to the rigid wall (membrane - rigid, same seed) in A and in B and its change B - A. Only seeds
-present in both ensembles with every boundary sheared to the last --at strain enter. Plain-text (Markdown) tables.
+present in both ensembles with every boundary sheared to the last --at strain enter. --rigid-from DIR takes the
+rigid-wall runs of both ensembles from DIR (for ensembles that vary only the membrane, run with --boundaries ball,fem
+on the same consolidated specimens as DIR's). Plain-text (Markdown) tables.
 """
 import argparse
 import csv
@@ -23,6 +25,7 @@ import numpy as np
 # history column, scale to the unit shown, unit, digits
 QUANTITIES = [
     ("q_Pa", 1e-3, "q (kPa)", 1),
+    ("q_measured_Pa", 1e-3, "q on the measured sigma_3 (kPa)", 1),
     ("volumetric_strain", 100.0, "eps_v, Eq. 28 (%)", 2),
     ("volumetric_strain_voronoi", 100.0, "eps_v, Voronoi (%)", 2),
     ("barrelling", 100.0, "barrelling (%)", 2),
@@ -90,6 +93,7 @@ def main():
     p.add_argument("--labels", default="A,B")
     p.add_argument("--at", default="0.002,0.01,0.02,0.04,0.06")
     p.add_argument("--boundaries", default="rigid,ball,fem")
+    p.add_argument("--rigid-from", help="folder whose rigid-wall runs both ensembles use")
     args = p.parse_args()
     la, lb = args.labels.split(",")
     strains = [float(s) for s in args.at.split(",")]
@@ -97,7 +101,8 @@ def main():
     seeds = [s for s in seed_numbers(args.a) if s in seed_numbers(args.b)]
     data = {}
     for s in seeds:
-        runs = {(arm, b): run_measures(folder, s, b, strains) for arm, folder in ((la, args.a), (lb, args.b)) for b in boundaries}
+        runs = {(arm, b): run_measures(args.rigid_from if (b == "rigid" and args.rigid_from) else folder, s, b, strains)
+                for arm, folder in ((la, args.a), (lb, args.b)) for b in boundaries}
         if all(r is not None for r in runs.values()):
             data[s] = runs
     if not data:
@@ -135,7 +140,7 @@ def main():
     print()
 
     if "rigid" in boundaries:
-        for name, _, unit, digits in [QUANTITIES[0], QUANTITIES[1], QUANTITIES[4]]:
+        for name, _, unit, digits in [QUANTITIES[0], QUANTITIES[1], QUANTITIES[2], QUANTITIES[5]]:
             print(f"### {unit}, membrane − rigid (same seed): {la} / {lb} / change {lb} − {la}\n")
             membranes = [b for b in boundaries if b != "rigid"]
             print("| eps_a | " + " | ".join(f"{m} − rigid" for m in membranes) + " |")
