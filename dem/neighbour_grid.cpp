@@ -138,7 +138,8 @@ NeighbourList build_neighbour_list(std::span<const Eigen::Vector3d> x, std::span
   std::vector<Grid> grid(G);
   for (int g : used) grid[g] = make_grid(x, std::max(2.0 * rmax[g] + skin, 1e-300), ids[g]);
   // One search per interacting pair of groups: a group with itself on its own grid; two groups
-  // by the bodies of the finer one on the grid of the coarser (reach within one of its cells).
+  // by the bodies of the smaller group on the grid of the larger (the reach spans the cells it
+  // needs): the specimen's spheres ask the membrane's grid, and only the outer ones find balls.
   struct Search {
     int walk, grid;
   };
@@ -147,8 +148,8 @@ NeighbourList build_neighbour_list(std::span<const Eigen::Vector3d> x, std::span
     for (std::size_t v = u; v < used.size(); ++v) {
       const int a = used[u], b = used[v];
       if (!interacts(a, b)) continue;
-      const bool a_coarse = grid[a].inv_cell <= grid[b].inv_cell;
-      searches.push_back(a == b ? Search{a, a} : a_coarse ? Search{b, a} : Search{a, b});
+      const bool a_walks = ids[a].size() <= ids[b].size();
+      searches.push_back(a == b ? Search{a, a} : a_walks ? Search{a, b} : Search{b, a});
     }
   constexpr int block = 512;
   struct Unit {
@@ -168,7 +169,7 @@ NeighbourList build_neighbour_list(std::span<const Eigen::Vector3d> x, std::span
     auto& out = found[u];
     for (int m = units[u].begin; m < units[u].end; ++m) {
       const int i = ids[s.walk][m];
-      const double reach = r[i] + rmax[s.grid] + skin;  // <= one cell of the grid
+      const double reach = r[i] + rmax[s.grid] + skin;
       std::array<int, 3> c0, c1;
       bool outside = false;
       for (int d = 0; d < 3; ++d) {

@@ -30,7 +30,8 @@ NeighbourList build_neighbour_list(std::span<const Eigen::Vector3d> position,
 // Bodies in groups (DemSystem: one per material) with a symmetric interaction table: pairs
 // of groups that never interact are not searched, and each group gets a grid sized by its
 // own largest radius, so small bodies (membrane balls) are not searched on the grid of the
-// large ones (grains) among themselves. Same list as above, less the non-interacting pairs.
+// large ones (grains) among themselves; two groups meet by the smaller one's bodies asking
+// the larger one's grid. Same list as above, less the non-interacting pairs.
 struct SearchGroups {
   std::span<const int> group;               // per body, in [0, count)
   int count = 0;

@@ -6,12 +6,14 @@
 //   1. v += dt/2 F/m, w += dt/2 T/I (free dofs), fixed dofs take their prescribed velocity;
 //      x += dt v; walls move (prescribed velocity or servo speed of the previous step)
 //   2. neighbour list rebuilt if some particle moved more than skin/2 since the last build
-//      (bodies searched by material: neighbour_grid.hpp; bonds are streamed, never searched)
-//   3. F, T = pair contacts, walls, gravity, external_force/torque, bonds, then the force
-//      contributors in their order (see add_force_contributor)
+//      (bodies searched by material: neighbour_grid.hpp; bonds are streamed, never searched);
+//      the pairs with a body of a bonded lattice (the ball membrane) go to a list of their own
+//      (system_lattice.cpp), the bulk list keeps the other bodies' pairs
+//   3. F, T = pair contacts (bulk list, then lattice pairs), walls, gravity, external_force/torque,
+//      bonds, then the force contributors in their order (see add_force_contributor)
 //   4. local damping (kept in F, T); v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
 // Forces are reduced in a fixed order: every particle sums its pair and bond forces in
-// ascending pair / bond order whatever the split of the work, so the same case gives bitwise
+// ascending pair / lattice entry / bond order whatever the split of the work, so the same case gives bitwise
 // identical trajectories on any thread count (systems under 2048 particles run on one thread).
 // Throws flexmem::Error on a non-finite position (naming the particle and the step; the
 // state is left as computed) and on dt above the critical estimate.
@@ -21,6 +23,7 @@
 // Sources: system_setup.cpp (constructors, materials, contact table, particles, bonds, walls),
 // system_neighbours.cpp (bond exclusions, list build, critical step estimate),
 // system_forces.cpp (pair rows, wall contacts, bonds, force contributors, evaluate),
+// system_lattice.cpp (the lattice bodies' pair list: split from the search, evaluated by rows),
 // system_step.cpp (velocity Verlet first half, step, run), system_measures.cpp (contacts,
 // bonds, energies, momenta), system_state.cpp (get_state, put_state); system_kernels.hpp
 // holds the inline kick and reduction blocks they share.
@@ -141,7 +144,10 @@ class DemSystem {
   Eigen::Vector3d linear_momentum() const;
   Eigen::Vector3d angular_momentum() const;              // about the origin
   int neighbour_builds() const { return builds_; }
-  int neighbour_pairs() const { return list_.pairs(); }
+  int neighbour_pairs() const { return list_.pairs() + lattice_.rows.pairs(); }
+  int lattice_pairs() const { return lattice_.rows.pairs(); }  // of them, pairs with a lattice body
+  // Every candidate pair (i < j, within r_i + r_j + skin at the last build) of both lists, sorted.
+  std::vector<std::array<int, 2>> candidate_pairs() const;
 
   // ---- checkpoint
   DemState get_state() const;
@@ -174,6 +180,19 @@ class DemSystem {
   template <bool Track> void particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s);
   template <bool Track> void finish_particle(int i, double dt, Sums& s);
   void bond_forces(double dt, bool update);
+  // Bodies of a bonded lattice: every body of their material has a bond (the ball membrane).
+  std::vector<unsigned char> lattice_bodies() const;
+  void split_lattice_pairs(NeighbourList& all, std::vector<Vec3>& shear);
+  Vec3* pair_shear(int i, int j);  // the history of pair (i < j) in either list, or null
+  template <bool Track> void lattice_contacts(double dt, bool update);
+  // Every candidate pair (i < j) with its coefficients and shear: the bulk list, then the lattice's.
+  template <class F> void for_each_pair(F&& f) const {
+    for (int i = 0; i + 1 < static_cast<int>(list_.row_start.size()); ++i)
+      for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) f(i, list_.partner[q], coeffs_[q], shear_[q]);
+    for (int j = 0; j + 1 < static_cast<int>(lattice_.rows.row_start.size()); ++j)
+      for (int q = lattice_.rows.row_start[j]; q < lattice_.rows.row_start[j + 1]; ++q)
+        f(lattice_.rows.partner[q], j, lattice_.coeffs[q], lattice_.shear[q]);
+  }
   void build_bond_stream();
   template <bool Track> void first_half(int block, double dt, bool zero, double& dmax, int& bad);
   void accumulate(const std::vector<Sums>& sums);
@@ -205,6 +224,20 @@ class DemSystem {
   bool list_valid_ = false;
   int builds_ = 0;
   double dt_critical_ = 0.0;
+
+  // Pairs with a lattice body (system_lattice.cpp). Row j holds the pair's higher id, its
+  // partners the lower ids ascending: a membrane ball's row lists the spheres it may touch.
+  struct LatticePairs {
+    NeighbourList rows;
+    std::vector<LinearContactCoeffs> coeffs;
+    std::vector<Vec3> shear;
+    std::vector<int> body_row, body_entry;  // threads: per body its entries ascending, ~q where it is the row body
+    std::vector<int> touched;               // bodies with entries
+    std::vector<Vec3> force, arm;           // threads: per entry
+    std::vector<double> viscous, friction;
+    std::vector<unsigned char> active;      // threads: per entry, 1 = in contact this evaluation
+  };
+  LatticePairs lattice_;
 
   // wall contact history: per wall, dense per particle; touch bits per particle
   std::vector<std::vector<Vec3>> wall_shear_;

@@ -281,6 +281,15 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
       for (const Ghost& g : ghosts_[u])
         if (g.j >= lo && g.j < hi) add(g);
     for (const Ghost& g : late_[t]) add(g);
+  }
+  // The lattice pairs after the bulk ones, before the walls: with the lattice bodies last in id
+  // order (the membrane balls), every body sums its pairs in ascending (i, j) order, as one list would.
+  if (lattice_.rows.pairs() > 0) lattice_contacts<Track>(dt, update);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    const int t = nt > 1 ? omp_get_thread_num() : 0;
+    int b0 = 0, b1 = 0;
+    owned(t, b0, b1);
     for (int b = b0; b < b1; ++b) {
       const int i_end = std::min(n, (b + 1) * kBlock);
       for (int i = b * kBlock; i < i_end; ++i) {

@@ -1,6 +1,7 @@
 // DemSystem measurements of the current state: contacts, bonds, energies, momenta.
 #include "dem/system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -9,43 +10,41 @@ namespace flexmem::dem {
 std::vector<ContactView> DemSystem::contacts() const {
   std::vector<ContactView> out;
   if (!list_valid_) return out;
-  const int n = p_.size();
-  for (int i = 0; i < n; ++i)
-    for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) {
-      const int j = list_.partner[q];
-      const Vec3 d = p_.position[i] - p_.position[j];
-      const double radsum = p_.radius[i] + p_.radius[j];
-      const double rsq = d.squaredNorm();
-      if (rsq >= radsum * radsum) continue;
-      const double dist = std::sqrt(rsq);
-      ContactView c;
-      c.i = i;
-      c.j = j;
-      c.branch = d;
-      c.normal = d / dist;
-      c.overlap = radsum - dist;
-      Vec3 sh = shear_[q];
-      const LinearContactForce f =
-          linear_contact(coeffs_[q], c.normal, c.overlap, p_.velocity[i] - p_.velocity[j],
-                         p_.radius[i] * p_.angular_velocity[i] + p_.radius[j] * p_.angular_velocity[j],
-                         0.0, false, sh);
-      c.normal_force = f.normal_force;
-      c.shear_force = Vec3(f.force[0], f.force[1], f.force[2]) - f.normal_force * c.normal;
-      out.push_back(c);
-    }
+  for_each_pair([&](int i, int j, const LinearContactCoeffs& coeffs, const Vec3& shear) {
+    const Vec3 d = p_.position[i] - p_.position[j];
+    const double radsum = p_.radius[i] + p_.radius[j];
+    const double rsq = d.squaredNorm();
+    if (rsq >= radsum * radsum) return;
+    const double dist = std::sqrt(rsq);
+    ContactView c;
+    c.i = i;
+    c.j = j;
+    c.branch = d;
+    c.normal = d / dist;
+    c.overlap = radsum - dist;
+    Vec3 sh = shear;
+    const LinearContactForce f =
+        linear_contact(coeffs, c.normal, c.overlap, p_.velocity[i] - p_.velocity[j],
+                       p_.radius[i] * p_.angular_velocity[i] + p_.radius[j] * p_.angular_velocity[j],
+                       0.0, false, sh);
+    c.normal_force = f.normal_force;
+    c.shear_force = Vec3(f.force[0], f.force[1], f.force[2]) - f.normal_force * c.normal;
+    out.push_back(c);
+  });
+  // In (i, j) order, whichever list holds the pair: measurements sum them in that order.
+  std::sort(out.begin(), out.end(), [](const ContactView& a, const ContactView& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
   return out;
 }
 
 int DemSystem::pair_contact_count() const {
   if (!list_valid_) return 0;
   int count = 0;
-  const int n = p_.size();
-  for (int i = 0; i < n; ++i)
-    for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) {
-      const int j = list_.partner[q];
-      const double radsum = p_.radius[i] + p_.radius[j];
-      if ((p_.position[i] - p_.position[j]).squaredNorm() < radsum * radsum) ++count;
-    }
+  for_each_pair([&](int i, int j, const LinearContactCoeffs&, const Vec3&) {
+    const double radsum = p_.radius[i] + p_.radius[j];
+    if ((p_.position[i] - p_.position[j]).squaredNorm() < radsum * radsum) ++count;
+  });
   return count;
 }
 
@@ -88,15 +87,12 @@ EnergyBook DemSystem::energy() const {
     e.kinetic_rotation += 0.5 * p_.inertia[i] * p_.angular_velocity[i].squaredNorm();
   }
   if (list_valid_) {
-    for (int i = 0; i < n; ++i)
-      for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) {
-        const int j = list_.partner[q];
-        const double radsum = p_.radius[i] + p_.radius[j];
-        const double dist = (p_.position[i] - p_.position[j]).norm();
-        if (dist >= radsum) continue;
-        e.contact_spring += 0.5 * coeffs_[q].kn * (radsum - dist) * (radsum - dist) +
-                            0.5 * coeffs_[q].kt * shear_[q].squaredNorm();
-      }
+    for_each_pair([&](int i, int j, const LinearContactCoeffs& c, const Vec3& shear) {
+      const double radsum = p_.radius[i] + p_.radius[j];
+      const double dist = (p_.position[i] - p_.position[j]).norm();
+      if (dist >= radsum) return;
+      e.contact_spring += 0.5 * c.kn * (radsum - dist) * (radsum - dist) + 0.5 * c.kt * shear.squaredNorm();
+    });
   }
   const int P = static_cast<int>(planes_.size());
   for (int i = 0; i < n; ++i) {

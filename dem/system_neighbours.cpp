@@ -49,20 +49,14 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
   for (std::size_t k = 0; k < table_set_.size(); ++k) interacting[k] = table_set_[k] != no_contact;
   const SearchGroups groups{p_.material, table_size_, interacting};
   NeighbourList fresh = build_neighbour_list(ref, p_.radius, skin_, exclusions_, working_threads(), groups);
-  // Carry shear history over: both lists have sorted rows.
+  // Carry shear history over (from the bulk list or the lattice rows), then split off the pairs
+  // with a lattice body (system_lattice.cpp).
   std::vector<Vec3> shear(fresh.pairs(), Vec3::Zero());
-  if (list_.row_start.size() == static_cast<std::size_t>(n) + 1) {
-    for (int i = 0; i < n; ++i) {
-      int a = list_.row_start[i];
-      const int ae = list_.row_start[i + 1];
-      for (int q = fresh.row_start[i]; q < fresh.row_start[i + 1] && a < ae; ++q) {
-        while (a < ae && list_.partner[a] < fresh.partner[q]) ++a;
-        if (a < ae && list_.partner[a] == fresh.partner[q]) shear[q] = shear_[a];
-      }
-    }
-  }
-  list_ = std::move(fresh);
-  shear_ = std::move(shear);
+  if (list_.row_start.size() == static_cast<std::size_t>(n) + 1)
+    for (int i = 0; i < n; ++i)
+      for (int q = fresh.row_start[i]; q < fresh.row_start[i + 1]; ++q)
+        if (const Vec3* old = pair_shear(i, fresh.partner[q])) shear[q] = *old;
+  split_lattice_pairs(fresh, shear);
   // Per-particle constants of the sweeps (masses only change with an invalidated list).
   inv_mass_.resize(n);
   inv_inertia_.resize(n);
@@ -77,15 +71,19 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
   }
   reference_ = ref;
   // Per-entry coefficients: meff and dashpots do not change while the list lives.
+  auto coeffs_of = [&](int i, int j) {
+    const LinearContactParams& c = contact_params(p_.material[i], p_.material[j]);
+    const double meff = effective_mass(p_.mass[i], p_.mass[j]);
+    return LinearContactCoeffs{c.normal_stiffness, c.shear_stiffness, c.friction,
+                               normal_damping_coefficient(c, meff), shear_damping_coefficient(c, meff)};
+  };
   coeffs_.resize(list_.pairs());
   for (int i = 0; i < n; ++i)
-    for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) {
-      const int j = list_.partner[q];
-      const LinearContactParams& c = contact_params(p_.material[i], p_.material[j]);
-      const double meff = effective_mass(p_.mass[i], p_.mass[j]);
-      coeffs_[q] = {c.normal_stiffness, c.shear_stiffness, c.friction,
-                    normal_damping_coefficient(c, meff), shear_damping_coefficient(c, meff)};
-    }
+    for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) coeffs_[q] = coeffs_of(i, list_.partner[q]);
+  lattice_.coeffs.resize(lattice_.rows.pairs());
+  for (int j = 0; j + 1 < static_cast<int>(lattice_.rows.row_start.size()); ++j)
+    for (int q = lattice_.rows.row_start[j]; q < lattice_.rows.row_start[j + 1]; ++q)
+      lattice_.coeffs[q] = coeffs_of(lattice_.rows.partner[q], j);
   for (const PlaneWall& w : planes_)
     for (int m : used_materials()) (void)contact_params(w.material, m);
   for (const CylinderWall& w : cylinders_)
@@ -115,6 +113,22 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
   dt_critical_ = estimate_critical_time_step();
 }
 
+// The shear history of pair (i < j) in the current lists, or null when it is in neither.
+Vec3* DemSystem::pair_shear(int i, int j) {
+  if (static_cast<std::size_t>(i) + 1 < list_.row_start.size()) {
+    const auto b = list_.partner.begin() + list_.row_start[i], e = list_.partner.begin() + list_.row_start[i + 1];
+    const auto at = std::lower_bound(b, e, j);
+    if (at != e && *at == j) return &shear_[at - list_.partner.begin()];
+  }
+  const NeighbourList& L = lattice_.rows;
+  if (static_cast<std::size_t>(j) + 1 < L.row_start.size()) {
+    const auto b = L.partner.begin() + L.row_start[j], e = L.partner.begin() + L.row_start[j + 1];
+    const auto at = std::lower_bound(b, e, i);
+    if (at != e && *at == i) return &lattice_.shear[at - L.partner.begin()];
+  }
+  return nullptr;
+}
+
 std::vector<int> DemSystem::used_materials() const {
   std::vector<unsigned char> used(table_size_, 0);
   for (int m : p_.material) used[m] = 1;
@@ -127,13 +141,11 @@ std::vector<int> DemSystem::used_materials() const {
 double DemSystem::estimate_critical_time_step() const {
   std::vector<SpringLink> links;
   const int n = p_.size();
-  for (int i = 0; i < n; ++i)
-    for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) {
-      const int j = list_.partner[q];
-      const Vec3 d = p_.position[i] - p_.position[j];
-      const double len = d.norm();
-      if (len > 0.0) links.push_back({i, j, d / len, coeffs_[q].kn, coeffs_[q].kt});
-    }
+  for_each_pair([&](int i, int j, const LinearContactCoeffs& c, const Vec3&) {
+    const Vec3 d = p_.position[i] - p_.position[j];
+    const double len = d.norm();
+    if (len > 0.0) links.push_back({i, j, d / len, c.kn, c.kt});
+  });
   for (const Bond& b : bonds_) {
     if (b.broken) continue;
     const Vec3 d = p_.position[b.i] - p_.position[b.j];

@@ -26,13 +26,14 @@ DemState DemSystem::get_state() const {
   s.plane_wall_loads = plane_loads_;
   s.cylinder_wall_loads = cylinder_loads_;
   if (list_valid_) {
-    for (int i = 0; i < p_.size(); ++i)
-      for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) {
-        const int j = list_.partner[q];
-        const double radsum = p_.radius[i] + p_.radius[j];
-        const bool touching = (p_.position[i] - p_.position[j]).squaredNorm() < radsum * radsum;
-        if (touching || !shear_[q].isZero(0.0)) s.contacts.push_back({i, j, shear_[q]});
-      }
+    for_each_pair([&](int i, int j, const LinearContactCoeffs&, const Vec3& shear) {
+      const double radsum = p_.radius[i] + p_.radius[j];
+      const bool touching = (p_.position[i] - p_.position[j]).squaredNorm() < radsum * radsum;
+      if (touching || !shear.isZero(0.0)) s.contacts.push_back({i, j, shear});
+    });
+    std::sort(s.contacts.begin(), s.contacts.end(), [](const ContactHistory& a, const ContactHistory& b) {
+      return a.i != b.i ? a.i < b.i : a.j < b.j;
+    });
     s.neighbour_reference = reference_;
     s.skin = skin_;
   }
@@ -81,23 +82,16 @@ void DemSystem::put_state(const DemState& s) {
   acc_ = s.energy;
   list_ = NeighbourList{};
   shear_.clear();
+  lattice_ = LatticePairs{};
   list_valid_ = false;
   if (!s.neighbour_reference.empty()) {
     if (static_cast<int>(s.neighbour_reference.size()) != n)
       throw Error("put_state: neighbour_reference has the wrong size");
     skin_ = s.skin;
     build_list_from(s.neighbour_reference);
-    // History by (i, j): contacts sorted like the list rows.
-    std::vector<ContactHistory> cs = s.contacts;
-    std::sort(cs.begin(), cs.end(), [](const ContactHistory& a, const ContactHistory& b) {
-      return a.i != b.i ? a.i < b.i : a.j < b.j;
-    });
-    std::size_t a = 0;
-    for (int i = 0; i < n && a < cs.size(); ++i)
-      for (int q = list_.row_start[i]; q < list_.row_start[i + 1] && a < cs.size(); ++q) {
-        while (a < cs.size() && (cs[a].i < i || (cs[a].i == i && cs[a].j < list_.partner[q]))) ++a;
-        if (a < cs.size() && cs[a].i == i && cs[a].j == list_.partner[q]) shear_[q] = cs[a].shear;
-      }
+    // History by (i, j), from whichever list holds the pair.
+    for (const ContactHistory& c : s.contacts)
+      if (Vec3* at = pair_shear(c.i, c.j)) *at = c.shear;
   }
   forces_current_ = s.forces_current && list_valid_;
 }

@@ -98,3 +98,44 @@ TEST_CASE("membrane neighbour search: the engine's contacts are every touching n
   REQUIRE(touching.size() > 200);
   CHECK(found == touching);
 }
+
+TEST_CASE("membrane neighbour search: the lattice list holds every pair with a ball within reach, the bulk list the spheres' pairs", "[dem][neighbours]") {
+  MembraneSpecimen s = make_membrane_specimen(1, 1.5e-3);
+  fold_one_row(s);
+  s.sys.compute_forces();
+  const Particles& p = s.sys.particles();
+  const int n = p.size();
+  double mean_radius = 0.0;
+  for (double r : p.radius) mean_radius += r;
+  const double skin = 0.1 * mean_radius / n;  // DemConfig::skin < 0: 0.1 x the mean radius at the first build
+  const PairExclusions ex = bonded_pairs(s.sys);
+  // Brute force, O(N^2): every non-bonded pair closer than r_i + r_j + skin (every body material
+  // interacts with every other in this specimen; the platen material has no bodies).
+  PairSet within, touching;
+  int with_ball = 0, sphere_ball = 0, ball_ball = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double d2 = (p.position[i] - p.position[j]).squaredNorm();
+      const double cut = p.radius[i] + p.radius[j] + skin, radsum = p.radius[i] + p.radius[j];
+      if (d2 >= cut * cut || ex.excluded(i, j)) continue;
+      within.insert({i, j});
+      with_ball += j >= s.particles;
+      if (d2 < radsum * radsum && j >= s.particles) {
+        touching.insert({i, j});
+        sphere_ball += i < s.particles;
+        ball_ball += i >= s.particles;
+      }
+    }
+  REQUIRE(sphere_ball > 100);  // the outer spheres press into the membrane
+  REQUIRE(ball_ball > 20);     // the fold: non-bonded balls touch
+  PairSet candidates;
+  for (const auto& [i, j] : s.sys.candidate_pairs()) candidates.insert({i, j});
+  CHECK(candidates == within);  // none missing, none extra
+  CHECK(candidates == pairs_of(build_neighbour_list(p.position, p.radius, skin, ex, 1)));  // one grid over all bodies
+  CHECK(s.sys.lattice_pairs() == with_ball);  // every pair with a membrane ball is in the lattice list ...
+  CHECK(s.sys.neighbour_pairs() - s.sys.lattice_pairs() == static_cast<int>(within.size()) - with_ball);  // ... the rest in the bulk list
+  PairSet found;
+  for (const ContactView& c : s.sys.contacts())
+    if (c.j >= s.particles) found.insert({c.i, c.j});
+  CHECK(found == touching);
+}
