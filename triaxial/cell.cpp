@@ -28,7 +28,9 @@ int add_membrane_material(dem::DemSystem& d, const TriaxialCase& c, const Triaxi
     self.normal_stiffness = dem::area_model_normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
     d.set_contact(id, id, self);
   } else if (mp.poisson <= 1.0 / 3.0) {
-    dem::LinearContactParams self;  // non-bonded membrane balls (wrinkles): as soft as the bonds
+    // Non-bonded membrane balls touch where the membrane drapes into the surface voids (T1: ~20 pairs):
+    // kept: found on the membrane's own grid, listed with its pairs (dem/system_lattice.cpp); as soft as the bonds.
+    dem::LinearContactParams self;
     self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
     self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
     d.set_contact(id, id, self);
