@@ -99,6 +99,9 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.walls.normal_stiffness; });
   add("walls.shear_stiffness", "N/m", closed(0, 1e12), "wall-particle shear stiffness", [](TriaxialCase& c) { return &c.walls.shear_stiffness; });
   add("walls.platen_friction", "-", closed(0, 10), "platen-particle friction (end restraint)", [](TriaxialCase& c) { return &c.walls.platen_friction; });
+  add("walls.preparation_platen_friction", "-", closed(-1, 10),
+      "platen-particle friction in generation and consolidation; -1 = walls.platen_friction (from the installation of the lateral boundary on, the platens have walls.platen_friction)",
+      [](TriaxialCase& c) { return &c.walls.preparation_platen_friction; });
   add("walls.cylinder_friction", "-", closed(0, 10), "rigid cylinder-particle friction", [](TriaxialCase& c) { return &c.walls.cylinder_friction; });
   add("walls.damping_ratio", "-", closed_open(0, 1), "critical damping ratio of wall-particle contacts (the servos read the contact force: keep 0)",
       [](TriaxialCase& c) { return &c.walls.damping_ratio; });
@@ -327,6 +330,10 @@ double preparation_friction(const SpecimenParameters& s) {
   return s.preparation == "loose" ? s.friction : s.consolidation_friction;
 }
 
+double preparation_platen_friction(const WallParameters& w) {
+  return w.preparation_platen_friction == -1.0 ? w.platen_friction : w.preparation_platen_friction;
+}
+
 double membrane_radius(const TriaxialCase& c) {
   return 0.5 * c.specimen.diameter + c.membrane.gap * membrane_ball_radius(c);
 }
@@ -351,6 +358,11 @@ void validate(const TriaxialCase& c) {
   }
 
   const SpecimenParameters& s = c.specimen;
+  if (c.walls.preparation_platen_friction < 0.0 && c.walls.preparation_platen_friction != -1.0) {
+    fail(c, "walls.preparation_platen_friction",
+         "walls.preparation_platen_friction = " + number(c.walls.preparation_platen_friction) +
+             " is neither a friction coefficient in [0, 10] nor -1 (= walls.platen_friction)");
+  }
   if (s.radius_min > s.radius_max) {
     fail(c, "specimen.radius_min", "specimen.radius_min = " + number(s.radius_min) + " m exceeds specimen.radius_max = " +
                                        number(s.radius_max) + " m");

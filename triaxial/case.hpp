@@ -52,6 +52,7 @@ struct WallParameters {
   double normal_stiffness = 2e6;        // N/m
   double shear_stiffness = 1e6;         // N/m
   double platen_friction = 0.26;        // -
+  double preparation_platen_friction = -1.0;  // -, in generation and consolidation; -1 = platen_friction
   double cylinder_friction = 0.0;       // -
   double damping_ratio = 0.0;           // -, a wall dashpot makes the servo chase its own velocity
 };
@@ -203,6 +204,7 @@ double membrane_radius(const TriaxialCase& c);            // m, R = R_wall + gap
 // lattice); throws flexmem::Error for "off" with nu > 1/3 or a value other than auto/on/off.
 bool uses_area_term(const TriaxialCase& c);
 double preparation_friction(const SpecimenParameters& s); // -, friction of generation and consolidation
+double preparation_platen_friction(const WallParameters& w);  // -, platen friction of generation and consolidation
 
 // "file:line: " for a key read from a file, "--set key=value: " for an override, "" otherwise (for messages).
 std::string where(const TriaxialCase& c, const std::string& key);

@@ -28,7 +28,7 @@ void TriaxialRun::start_fresh() {
   cell.mat_platen = sys_->add_material(dem::Material{});
   cell.mat_cylinder = sys_->add_material(dem::Material{});
   set_specimen_friction(preparation_friction(s));
-  sys_->set_contact(cell.mat_platen, cell.mat_specimen, wall_contact(case_.walls.platen_friction));
+  sys_->set_contact(cell.mat_platen, cell.mat_specimen, wall_contact(preparation_platen_friction(case_.walls)));
   sys_->set_contact(cell.mat_cylinder, cell.mat_specimen, wall_contact(case_.walls.cylinder_friction));
   cell.mat_membrane = add_membrane_material(*sys_, case_, cell);
 
@@ -178,6 +178,7 @@ bool TriaxialRun::consolidate() {
 // The consolidated specimen (checkpointed) gets its lateral boundary for the rest of the test.
 bool TriaxialRun::start_boundary() {
   set_specimen_friction(case_.specimen.friction);
+  sys_->set_contact(st_.cell.mat_platen, st_.cell.mat_specimen, wall_contact(case_.walls.platen_friction));
   boundary_ = make_lateral_boundary(boundary_context());
   const Installation in = boundary_->install();
   record_.membrane_triangles = in.triangles;

@@ -389,3 +389,32 @@ TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
     CHECK_FALSE(run_triaxial(c, quiet(fresh_dir(std::string("nu-") + boundary), 50)).finished);
   }
 }
+
+TEST_CASE("triaxial run: frictionless platens from the installation on shear the specimen the rough platens prepared", "[triaxial_run]") {
+  TriaxialCase rough = tiny_case("rigid");
+  rough.test.final_axial_strain = 0.004;
+  rough.output.snapshot_strains = {0.0};
+  TriaxialCase smooth = rough;
+  smooth.walls.platen_friction = 0.0;
+  smooth.walls.preparation_platen_friction = rough.walls.platen_friction;
+  const auto dir_rough = fresh_dir("triaxial-platens-rough"), dir_smooth = fresh_dir("triaxial-platens-smooth");
+  REQUIRE(run_triaxial(rough, quiet(dir_rough)).finished);
+  REQUIRE(run_triaxial(smooth, quiet(dir_smooth)).finished);
+  const TriaxialRecord a = read_run(dir_rough), b = read_run(dir_smooth);
+  // Generation and consolidation see the same platens: the same rows, bit for bit.
+  std::size_t prepared = 0;
+  while (prepared < a.history.size() && a.history[prepared].stage != TriaxialStage::install) ++prepared;
+  REQUIRE(prepared > 0);
+  REQUIRE(b.history.size() > prepared);
+  for (std::size_t k = 0; k < prepared; ++k) {
+    CHECK(b.history[k].stage == a.history[k].stage);
+    CHECK(b.history[k].porosity == a.history[k].porosity);
+    CHECK(b.history[k].top_force == a.history[k].top_force);
+  }
+  // Frictionless platens hold no end restraint: the rough ones must carry more axial load at the end.
+  CHECK(b.history.back().q < a.history.back().q);
+  // Neither a friction coefficient nor -1 (= walls.platen_friction): refused, naming the key.
+  TriaxialCase bad = rough;
+  bad.walls.preparation_platen_friction = -0.5;
+  CHECK_THROWS_WITH(validate(bad), Catch::Contains("walls.preparation_platen_friction = -0.5"));
+}
