@@ -31,7 +31,7 @@ QUANTITIES = [
     ("volumetric_strain", "", "volumetric strain, Eq. 28 volume (%, compression +)", 100.0),
     ("volumetric_strain_voronoi", "", "volumetric strain, Voronoi volume (%, compression +)", 100.0),
     ("core_porosity_voronoi", "", "core-region porosity (Voronoi)", 1.0),
-    ("barrelling", "", "barrelling (max - min) / min radius (%)", 100.0),
+    ("barrelling", "", "barrelling: largest radius / mean end radius - 1 (%)", 100.0),
     ("anisotropy_a", "", "anisotropy degree a (Eq. 42)", 1.0),
 ]
 
