@@ -155,6 +155,38 @@ struct LinearContactBatch {
   double sx[capacity], sy[capacity], sz[capacity];
   double fx[capacity], fy[capacity], fz[capacity], ax[capacity], ay[capacity], az[capacity];
   double fn[capacity], dvisc[capacity], dfric[capacity];
+
+  // Adds touching pair q (particles i, j; d = x_i - x_j, relative velocity dv = v_i - v_j, sum of
+  // the contact-point spins r_i w_i + r_j w_j, stored shear displacement s); true when full.
+  bool append(int q, int pi, int pj, double ddx, double ddy, double ddz, double drsq, double dradsum, double dv0,
+              double dv1, double dv2, double sp0, double sp1, double sp2, const LinearContactCoeffs& c,
+              const Eigen::Vector3d& s) {
+    const int k = size++;
+    pair[k] = q;
+    i[k] = pi;
+    j[k] = pj;
+    dx[k] = ddx;
+    dy[k] = ddy;
+    dz[k] = ddz;
+    rsq[k] = drsq;
+    radsum[k] = dradsum;
+    dvx[k] = dv0;
+    dvy[k] = dv1;
+    dvz[k] = dv2;
+    spx[k] = sp0;
+    spy[k] = sp1;
+    spz[k] = sp2;
+    kn[k] = c.kn;
+    kt[k] = c.kt;
+    mu[k] = c.mu;
+    cn[k] = c.cn;
+    ct[k] = c.ct;
+    shear_damping = shear_damping || c.ct != 0.0;
+    sx[k] = s[0];
+    sy[k] = s[1];
+    sz[k] = s[2];
+    return size == capacity;
+  }
 };
 
 // Evaluates batch.size contacts: n = d / sqrt(rsq), overlap = radsum - sqrt(rsq).

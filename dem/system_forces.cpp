@@ -104,34 +104,11 @@ void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vec
         if (update) shear[q].setZero();  // history ends with the contact
         continue;
       }
-      const int k = B.size++;
       const double* vj = v[j].data();
       const double* wj = w[j].data();
-      const LinearContactCoeffs& c = coeffs[q];
-      B.pair[k] = q;
-      B.i[k] = i;
-      B.j[k] = j;
-      B.dx[k] = dx;
-      B.dy[k] = dy;
-      B.dz[k] = dz;
-      B.rsq[k] = rsq;
-      B.radsum[k] = radsum;
-      B.dvx[k] = vi0 - vj[0];
-      B.dvy[k] = vi1 - vj[1];
-      B.dvz[k] = vi2 - vj[2];
-      B.spx[k] = sw0 + rj * wj[0];
-      B.spy[k] = sw1 + rj * wj[1];
-      B.spz[k] = sw2 + rj * wj[2];
-      B.kn[k] = c.kn;
-      B.kt[k] = c.kt;
-      B.mu[k] = c.mu;
-      B.cn[k] = c.cn;
-      B.ct[k] = c.ct;
-      B.shear_damping = B.shear_damping || c.ct != 0.0;
-      B.sx[k] = shear[q][0];
-      B.sy[k] = shear[q][1];
-      B.sz[k] = shear[q][2];
-      if (B.size == LinearContactBatch::capacity) flush();
+      if (B.append(q, i, j, dx, dy, dz, rsq, radsum, vi0 - vj[0], vi1 - vj[1], vi2 - vj[2], sw0 + rj * wj[0],
+                   sw1 + rj * wj[1], sw2 + rj * wj[2], coeffs[q], shear[q]))
+        flush();
     }
   }
   if (B.size > 0) flush();

@@ -133,34 +133,11 @@ void DemSystem::lattice_contacts(double dt, bool update) {
         if (update) shear[q].setZero();  // history ends with the contact
         continue;
       }
-      const int k = B.size++;
       const double* vi = v[i].data();
       const double* wi = w[i].data();
-      const LinearContactCoeffs& c = coeffs[q];
-      B.pair[k] = q;
-      B.i[k] = i;
-      B.j[k] = j;
-      B.dx[k] = dx;
-      B.dy[k] = dy;
-      B.dz[k] = dz;
-      B.rsq[k] = rsq;
-      B.radsum[k] = radsum;
-      B.dvx[k] = vi[0] - vj[0];
-      B.dvy[k] = vi[1] - vj[1];
-      B.dvz[k] = vi[2] - vj[2];
-      B.spx[k] = ri * wi[0] + rj * wj[0];
-      B.spy[k] = ri * wi[1] + rj * wj[1];
-      B.spz[k] = ri * wi[2] + rj * wj[2];
-      B.kn[k] = c.kn;
-      B.kt[k] = c.kt;
-      B.mu[k] = c.mu;
-      B.cn[k] = c.cn;
-      B.ct[k] = c.ct;
-      B.shear_damping = B.shear_damping || c.ct != 0.0;
-      B.sx[k] = shear[q][0];
-      B.sy[k] = shear[q][1];
-      B.sz[k] = shear[q][2];
-      if (B.size == LinearContactBatch::capacity) flush(B);
+      if (B.append(q, i, j, dx, dy, dz, rsq, radsum, vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2], ri * wi[0] + rj * wj[0],
+                   ri * wi[1] + rj * wj[1], ri * wi[2] + rj * wj[2], coeffs[q], shear[q]))
+        flush(B);
     }
   };
   auto evaluate_batch = [&](LinearContactBatch& B) {
