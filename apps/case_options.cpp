@@ -16,7 +16,7 @@ void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_hel
   cmd.add_flag("--quick", o.quick, "small fast version: ~150 particles, to at most 3 % axial strain");
   cmd.add_flag("--no-plots", o.no_plots, "do not draw the figures (scripts/plot_triaxial.py)");
   cmd.add_flag("--quiet,-q", o.quiet, "no progress lines");
-  cmd.add_option("--threads", o.threads, "OpenMP threads (overrides run.threads; 0 = all)")->check(CLI::Range(0, 1024));
+  cmd.add_option("--threads", o.threads, "OpenMP threads (overrides run.threads; 0 = automatic: the fastest count, timed while running)")->check(CLI::Range(0, 1024));
 }
 
 triaxial::TriaxialCase load_case(const CaseOptions& o) {

@@ -19,7 +19,7 @@ void add_report_command(CLI::App& app) {
   cmd->add_option("--seeds", o->seeds, "comma-separated packing seeds of the triaxial ensembles (default: 1 with "
                                        "--quick, else 1,2,3,4)")
       ->delimiter(',');
-  cmd->add_option("--threads", o->threads, "OpenMP threads per triaxial run (0 = all)")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "OpenMP threads per triaxial run (0 = automatic: the fastest count, timed while running)")->capture_default_str();
   cmd->add_option("--jobs,-j", o->jobs, "triaxial runs at a time, one process per case and seed (as compare --seeds --jobs)")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", o->quiet, "no progress lines from the triaxial runs");

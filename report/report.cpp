@@ -51,7 +51,7 @@ std::filesystem::path run_report(const ReportOptions& options, const std::functi
     for (std::size_t j = 0; j < k; ++j)
       if (o.seeds[j] == s) throw Error("report --seeds: seed " + std::to_string(s) + " is given twice");
   }
-  if (o.threads < 0) throw Error("report --threads: " + std::to_string(o.threads) + " is negative; 0 = all cores");
+  if (o.threads < 0) throw Error("report --threads: " + std::to_string(o.threads) + " is negative; 0 = automatic");
   if (o.jobs < 1 || o.jobs > 1024)
     throw Error("report --jobs: " + std::to_string(o.jobs) + " is outside [1, 1024] (triaxial processes at a time)");
   io::ensure_writable_directory(o.out_dir);

@@ -56,7 +56,7 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.run.timestep_fraction; });
   add("run.timestep", "s", closed(0, 1), "fixed time step; 0 = automatic; an error if above the stable limit",
       [](TriaxialCase& c) { return &c.run.timestep; });
-  add("run.threads", "-", closed(0, 1024), "OpenMP threads; 0 = all available (results do not depend on it)",
+  add("run.threads", "-", closed(0, 1024), "OpenMP threads; 0 = automatic, the fastest of all available, half of them, ..., 1, timed while running (results do not depend on it)",
       [](TriaxialCase& c) { return &c.run.threads; });
   // [test]
   add("test.boundary", "", {}, "lateral boundary: bonded-ball membrane, FEM membrane on the same mesh, or servo-controlled rigid cylinder",

@@ -21,7 +21,7 @@ struct RunParameters {
   std::int64_t seed = 1;
   double timestep_fraction = 0.25;  // of the critical time step
   double timestep = 0.0;            // s, 0 = automatic
-  std::int64_t threads = 0;         // 0 = all available
+  std::int64_t threads = 0;         // 0 = automatic (triaxial/thread_count.hpp)
 };
 
 struct TestParameters {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <omp.h>
+
 #include "io/atomic_file.hpp"
 #include "triaxial/stop_signal.hpp"
 #include "triaxial/strains.hpp"
@@ -45,8 +47,16 @@ TriaxialRun::TriaxialRun(TriaxialCheckpoint cp, const TriaxialCase& c, const Tri
   note("continuing from the consolidated specimen with boundary = " + case_.test.boundary);
 }
 
+// OpenMP's thread count as it was before the run (the automatic count changes it while stepping).
+struct OmpThreadsRestore {
+  int threads = omp_get_max_threads();
+  ~OmpThreadsRestore() { omp_set_num_threads(threads); }
+};
+
 TriaxialSummary TriaxialRun::execute() {
   StopSignalGuard guard;
+  const OmpThreadsRestore omp_threads;
+  threads_ = ThreadCountTuner(static_cast<int>(case_.run.threads), omp_threads.threads, options_.thread_trials);
   csv_ = std::make_unique<HistoryCsv>(options_.out_dir / "history.csv", record_.history);
   start_time_ = last_checkpoint_ = last_progress_ = Clock::now();
   wall_before_ = st_.wall_seconds;
@@ -111,8 +121,10 @@ void TriaxialRun::start_stage(TriaxialStage s) {
   if (steps > 0) {
     note(std::string("stage ") + stage_name(st_.stage) + ": " + std::to_string(steps) + " steps, " +
          std::to_string(sys_->neighbour_builds() - stage_builds_) + " neighbour-list builds, " +
-         fmt("%.1f", seconds_since(stage_clock_)) + " s wall");
+         fmt("%.1f", seconds_since(stage_clock_)) + " s wall" +
+         (threads_.automatic() ? " (" + threads_.take_usage() + ")" : std::string()));
   }
+  threads_.restart();
   st_.stage = s;
   st_.stage_start = sys_->step_count();
   stage_builds_ = sys_->neighbour_builds();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <string>
 
+#include <omp.h>
+
 #include "core/error.hpp"
 #include "triaxial/run.hpp"
 
@@ -18,7 +20,10 @@ constexpr double guard_refit = 0.8;   // at most this fraction after lowering, c
 // The estimate changes where the neighbour list does (pairs enter the skin as contacts form), and
 // the engine checks the step at its next rebuild: guard after every rebuild, so that check passes.
 void TriaxialRun::advance() {
+  if (threads_.automatic() && threads_.threads() != omp_get_max_threads()) omp_set_num_threads(threads_.threads());
+  const Clock::time_point start = Clock::now();
   boundary_->step(st_.dt);
+  threads_.record(seconds_since(start));
   if (sys_->neighbour_builds() != guarded_builds_) guard_time_step();
 }
 

@@ -21,6 +21,7 @@
 
 #include "triaxial/case.hpp"
 #include "triaxial/output.hpp"
+#include "triaxial/thread_count.hpp"
 
 namespace flexmem::triaxial {
 
@@ -33,6 +34,8 @@ struct TriaxialOptions {
   // Stop (checkpointed, finished = false, stage "consolidated") once the specimen is consolidated,
   // so several boundaries can continue from it (continue_consolidated).
   bool stop_when_consolidated = false;
+  // With run.threads = 0: how the thread count is tried (triaxial/thread_count.hpp).
+  ThreadTrialSettings thread_trials;
 };
 
 struct TriaxialSummary {
