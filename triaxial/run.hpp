@@ -1,7 +1,7 @@
 #pragma once
 // The triaxial driver behind triaxial/triaxial.hpp: one object per run, its stages in
 //   run.cpp              construction, the stage loop, restore, checkpoints, progress, summary
-//   time_step.cpp        one step, the time step's choice and its guard
+//   time_step.cpp        one step (at the automatic thread count, thread_count.hpp), the time step's choice and its guard
 //   specimen_stages.cpp  generation, radius expansion, servo consolidation, installing the boundary
 //   settle_stages.cpp    install and release: the specimen settles inside the new boundary
 //   shear_stage.cpp      shearing at constant platen speed

@@ -1,4 +1,4 @@
-// One step of the specimen and its boundary, and the time step: its choice at the start of a
+// One step of the specimen and its boundary (at the automatic thread count), and the time step: its choice at the start of a
 // stage and its guard while the stable estimate changes.
 #include <algorithm>
 #include <string>
