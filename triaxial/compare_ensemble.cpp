@@ -76,7 +76,9 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
     throw Error("compare --seeds: cannot find the flexmem executable '" + options.executable.string() + "' to run the seeds");
   for (const EnsembleCase& e : cases) validate(e.c);
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = options.threads >= 0 ? options.threads : std::max(1, hardware / options.jobs);
+  // One job at a time: the automatic count (0: the fastest of all cores, half of them, ..., 1);
+  // several: the cores shared out among them.
+  const int threads = options.threads >= 0 ? options.threads : options.jobs == 1 ? 0 : std::max(1, hardware / options.jobs);
 
   // Every seed's resolved case; a folder that holds another case is an error before anything starts.
   struct Seed {
@@ -128,8 +130,9 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
     return cases.size() == 1 ? "seed " + std::to_string(s.seed) : s.dir.string();
   };
   if (!options.quiet) {
-    std::fprintf(stderr, "compare: %zu seeds finished before, %zu to run, %d at a time with %d threads each\n",
-                 seeds.size() - pending.size(), pending.size(), options.jobs, threads);
+    std::fprintf(stderr, "compare: %zu seeds finished before, %zu to run, %d at a time with %s each\n",
+                 seeds.size() - pending.size(), pending.size(), options.jobs,
+                 threads == 0 ? "the automatic thread count" : (std::to_string(threads) + " threads").c_str());
   }
 
   std::string failures;

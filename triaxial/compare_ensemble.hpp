@@ -27,7 +27,7 @@ struct CompareEnsembleOptions {
   std::vector<std::string> boundaries;  // validated as for run_comparison
   std::vector<std::int64_t> seeds;
   int jobs = 1;                         // processes at a time, 1..1024
-  int threads = -1;                     // per process; -1: the machine's cores / jobs (at least 1)
+  int threads = -1;                     // per process; -1: automatic (0) with one job, else the machine's cores / jobs (at least 1)
   bool plot = true, quiet = false;
   std::filesystem::path executable;     // the flexmem binary to run per seed
 };
