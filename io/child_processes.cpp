@@ -14,6 +14,7 @@ namespace flexmem::io {
 namespace {
 
 pid_t start(const ChildCommand& c) {
+  if (c.prepare) c.prepare();
   std::vector<char*> argv;
   for (const std::string& a : c.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);

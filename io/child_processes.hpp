@@ -11,6 +11,7 @@ namespace flexmem::io {
 struct ChildCommand {
   std::vector<std::string> argv;  // argv[0]: the executable's path (no PATH search)
   std::filesystem::path log;      // stdout + stderr, appended
+  std::function<void()> prepare;  // if set: run in this process just before the command starts (its folder, input files)
 };
 
 // Starts the commands in order, at most `jobs` at once, and waits for all that started.

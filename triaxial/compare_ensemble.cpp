@@ -118,11 +118,15 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
       results[s.which].reused.push_back(s.seed);
       continue;
     }
-    io::ensure_writable_directory(s.dir);
-    if (!std::filesystem::exists(s.dir / "case.toml")) io::write_file_atomically(s.dir / "case.toml", s.case_toml);
+    // The seed's folder and case file only when its process starts (a long --seeds range that is
+    // interrupted leaves no empty folders behind).
+    auto prepare = [dir = s.dir, text = s.case_toml] {
+      io::ensure_writable_directory(dir);
+      if (!std::filesystem::exists(dir / "case.toml")) io::write_file_atomically(dir / "case.toml", text);
+    };
     commands.push_back({{options.executable.string(), "compare", (s.dir / "case.toml").string(), "--out", s.dir.string(),
                          "--boundaries", boundary_list, "--threads", std::to_string(threads), "--no-plots", "--quiet"},
-                        s.dir / "compare.log"});
+                        s.dir / "compare.log", prepare});
     pending.push_back(i);
   }
   // One case names its seeds by number (as compare --seeds always did), several by folder.
