@@ -130,8 +130,9 @@ def main():
         print(f"FEM membrane (R/r {fem[seeds[0]]['ratio']:.2f} mesh, {fem[seeds[0]]['nodes']} nodes for seed "
               f"{seeds[0]}): mean q over {wl} {text(fem_mean, 2, False)} kPa\n")
         print(f"| R/r (balls) | folder | ball mean q {wl} (kPa) | ball − FEM | per seed | ball − base ball | per seed | "
-              "(ball − FEM) / (base ball − FEM) |")
-        print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+              "ball − the next coarser ball | (ball − FEM) / (base ball − FEM) |")
+        print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+        previous = None
         base_gap = np.array([runs[source, s]["mean_q"] - fem[s]["mean_q"] for s in seeds])
         for d in arms:
             r0 = runs[d, seeds[0]]
@@ -140,8 +141,10 @@ def main():
             dbase = v - np.array([runs[source, s]["mean_q"] for s in seeds])
             ratio = gap.mean() / base_gap.mean()
             each = lambda x: " / ".join(f"{y:+.2f}" for y in x).replace("-", "−")
+            step = text(v - previous, 2) if previous is not None else ""
+            previous = v
             print(f"| {r0['ratio']:.2f} ({r0['balls']}) | {os.path.basename(d.rstrip('/'))} | {text(v, 2, False)} | "
-                  f"**{text(gap, 2)}** | {each(gap)} | {text(dbase, 2)} | {each(dbase)} | {ratio:.2f} |")
+                  f"**{text(gap, 2)}** | {each(gap)} | {text(dbase, 2)} | {each(dbase)} | {step} | {ratio:.2f} |")
             gm, gse = mean_se(gap)
             bm, bse = mean_se(dbase)
             csv_rows.append({"size": name, "folder": d, "ratio": r0["ratio"], "balls": r0["balls"], "n": len(seeds),
