@@ -2,7 +2,7 @@
 """Two `flexmem compare --seeds` ensembles that differ in one setting, compared seed by seed.
 
     /usr/bin/python3 scripts/paired_ensembles.py A_DIR B_DIR [--labels A,B] [--at 0.002,0.01,0.02,0.04,0.06]
-        [--boundaries rigid,ball,fem] [--rigid-from DIR]
+        [--boundaries rigid,ball,fem] [--rigid-from DIR] [--window 0.02,0.06]
 
 A_DIR and B_DIR are --out folders of `flexmem compare CASE --seeds ...` (DIR/seed-<n>/<boundary>/history.csv,
 DIR/seed-<n>/consolidated/history.csv) over the same seeds. Each run's shearing rows are read and linearly
@@ -64,7 +64,7 @@ def seed_numbers(folder):
     return sorted(out)
 
 
-def run_measures(folder, seed, boundary, strains):
+def run_measures(folder, seed, boundary, strains, window=None):
     """Interpolated quantities and the per-run measures, or None when the run is missing or too short."""
     path = os.path.join(folder, f"seed-{seed}", boundary, "history.csv")
     if not os.path.exists(path):
@@ -83,6 +83,10 @@ def run_measures(folder, seed, boundary, strains):
     consolidated = read_rows(os.path.join(folder, f"seed-{seed}", "consolidated", "history.csv"))[-1]
     out["consolidated_porosity"] = float(consolidated["porosity"])
     out["voronoi_gap"] = float(np.max(np.abs(h["volumetric_strain_voronoi"] - h["volumetric_strain"])))
+    if window is not None:  # trapezoid mean of q on a 0.2 % grid over the window
+        grid = np.linspace(window[0], window[1], int(round((window[1] - window[0]) / 0.002)) + 1)
+        q = np.interp(grid, e, h["q_Pa"]) * 1e-3
+        out["window_q"] = float(np.sum(0.5 * (q[1:] + q[:-1]) * np.diff(grid)) / (window[1] - window[0]))
     return out
 
 
@@ -94,14 +98,20 @@ def main():
     p.add_argument("--at", default="0.002,0.01,0.02,0.04,0.06")
     p.add_argument("--boundaries", default="rigid,ball,fem")
     p.add_argument("--rigid-from", help="folder whose rigid-wall runs both ensembles use")
+    p.add_argument("--window", help="FROM,TO: also the mean q over this axial-strain window (trapezoid on a 0.2 %% grid)")
     args = p.parse_args()
     la, lb = args.labels.split(",")
     strains = [float(s) for s in args.at.split(",")]
+    window = [float(s) for s in args.window.split(",")] if args.window else None
+    if window is not None and not (len(window) == 2 and 0.0 <= window[0] < window[1]):
+        sys.exit(f"paired_ensembles: --window {args.window}: give FROM,TO with 0 <= FROM < TO")
+    if window is not None:
+        strains = sorted(set(strains) | {window[1]})  # every run must reach the window's end
     boundaries = args.boundaries.split(",")
     seeds = [s for s in seed_numbers(args.a) if s in seed_numbers(args.b)]
     data = {}
     for s in seeds:
-        runs = {(arm, b): run_measures(args.rigid_from if (b == "rigid" and args.rigid_from) else folder, s, b, strains)
+        runs = {(arm, b): run_measures(args.rigid_from if (b == "rigid" and args.rigid_from) else folder, s, b, strains, window)
                 for arm, folder in ((la, args.a), (lb, args.b)) for b in boundaries}
         if all(r is not None for r in runs.values()):
             data[s] = runs
@@ -126,6 +136,16 @@ def main():
                 cells.append(f"{text(va, digits)} / {text(vb, digits)} / **{text(vb - va, digits)}**")
             print(f"| {100 * e:g} % | " + " | ".join(cells) + " |")
         print()
+
+    if window is not None:
+        print(f"### mean q over {100 * window[0]:g}–{100 * window[1]:g} % (kPa): {la} / {lb} / {lb} − {la} (paired)\n")
+        print("| " + " | ".join(boundaries) + " |")
+        print("|" + " --- |" * len(boundaries))
+        cells = []
+        for b in boundaries:
+            va, vb = column(la, b, "window_q"), column(lb, b, "window_q")
+            cells.append(f"{text(va, 2)} / {text(vb, 2)} / **{text(vb - va, 2)}**")
+        print("| " + " | ".join(cells) + " |\n")
 
     print(f"### per run: {la} / {lb} / {lb} − {la} (paired)\n")
     print("| boundary | peak q (kPa) | eps_a at peak (%) | max barrelling (%) | barrelling growth in shear (%) | measured / applied sigma_3 at start | consolidated porosity |")
