@@ -9,6 +9,8 @@ size NAME, SOURCE_DIR holds the ball and the FEM membrane at the source R/r (the
 ball runs as the base ball arm); each BALL_DIR holds ball-membrane runs at another membrane.ratio on the same seeds
 (`--boundaries ball`). The R/r of each arm is read from its runs' notes (the lattice's actual R/r, whole balls per
 ring). --fem-mesh NAME DIR: FEM runs at another mesh on size NAME, compared with the source's FEM runs.
+--without-source-ball NAME: for size NAME only the BALL_DIR arms are listed and plotted (a second group on the same
+source, e.g. ball arms with another membrane mass).
 
 Each run's shearing rows are read, the mean q over the window (trapezoid of q interpolated on a 0.2 % grid, divided
 by the window) and q, eps_v (Eq. 28 and Voronoi volumes) at the --at strains are taken, and per arm the mean +-
@@ -102,6 +104,8 @@ def main():
     p.add_argument("--size", nargs="+", action="append", required=True, metavar="NAME DIR",
                    help="size name, the source ensemble (ball and FEM), then ball-only ensembles")
     p.add_argument("--fem-mesh", nargs=2, action="append", default=[], metavar=("NAME", "DIR"))
+    p.add_argument("--without-source-ball", action="append", default=[], metavar="NAME",
+                   help="size NAME: list and plot only its BALL_DIR arms (the source's ball runs stay the base)")
     p.add_argument("--at", default="0.02,0.04,0.06")
     p.add_argument("--window", default="0.02,0.06")
     p.add_argument("--csv")
@@ -125,6 +129,8 @@ def main():
         fem = {s: run_measures(source, s, "fem", strains, window) for s in seeds}
         runs = {(d, s): run_measures(d, s, "ball", strains, window) for d in arms for s in seeds}
         arms.sort(key=lambda d: runs[d, seeds[0]]["ratio"])
+        if name in args.without_source_ball:
+            arms.remove(source)  # still the base of "ball − base ball"
         print(f"## {name}: seeds {', '.join(map(str, seeds))} (n = {len(seeds)}); FEM and base ball from {source}\n")
         fem_mean = np.array([fem[s]["mean_q"] for s in seeds])
         print(f"FEM membrane (R/r {fem[seeds[0]]['ratio']:.2f} mesh, {fem[seeds[0]]['nodes']} nodes for seed "
@@ -191,13 +197,23 @@ def main():
         dm = np.array([b[s]["mean_q"] - a[s]["mean_q"] for s in seeds])
         print(f"mean q over {wl}: {text([b[s]['mean_q'] for s in seeds], 2, False)} against "
               f"{text([a[s]['mean_q'] for s in seeds], 2, False)} kPa, paired **{text(dm, 2)}** kPa "
-              f"(per seed {' / '.join(f'{x:+.2f}' for x in dm)})\n")
+              f"(per seed {' / '.join(f'{x:+.2f}' for x in dm).replace('-', '−')})\n")
         for key, unit, digits in (("q", "q (kPa)", 1), ("eps_v", "eps_v, Eq. 28 (%)", 2)):
             dd = np.array([b[s][key] - a[s][key] for s in seeds])
             print(f"{unit} fine − coarse at " + ", ".join(
                 f"{100 * e:g} %: {text(dd[:, i], digits)}" for i, e in enumerate(strains)) + "\n")
         print("release / sigma_3 at start: " + "; ".join(f"seed {s}: {b[s]['release']}, {b[s]['sigma3_ratio']:.3f}"
                                                        for s in seeds) + "\n")
+        group = next(g for g in args.size if g[0] == name)
+        print(f"| ball arm, seeds {', '.join(map(str, seeds))} | ball − FEM (source mesh) | ball − FEM (this mesh) |")
+        print("| --- | --- | --- |")
+        for ball_dir in group[1:]:
+            r = {s: run_measures(ball_dir, s, "ball", strains, window) for s in seeds}
+            if not all(r.values()):
+                continue
+            print(f"| R/r {r[seeds[0]]['ratio']:.2f} | {text([r[s]['mean_q'] - a[s]['mean_q'] for s in seeds], 2)} | "
+                  f"{text([r[s]['mean_q'] - b[s]['mean_q'] for s in seeds], 2)} |")
+        print()
         m0 = mean_se(dm)
         csv_rows.append({"size": name, "folder": d, "ratio": b[seeds[0]]["ratio"], "balls": 0, "n": len(seeds),
                          "fem_ratio": a[seeds[0]]["ratio"],
@@ -217,12 +233,12 @@ def main():
             rows = [r for r in csv_rows if r["size"] == name and np.isfinite(r["ball_minus_fem"])]
             ax.errorbar([r["ratio"] for r in rows], [r["ball_minus_fem"] for r in rows],
                         yerr=[r["ball_minus_fem_se"] for r in rows], marker=marker, capsize=4,
-                        label=f"{name} size, FEM mesh R/r {rows[0]['fem_ratio']:g} (n = {rows[0]['n']} seeds)")
+                        label=f"{name}, FEM mesh R/r {rows[0]['fem_ratio']:g} (n = {rows[0]['n']} seeds)")
         ax.axhline(0.0, color="0.5", lw=0.8)
         ax.set_xlabel("membrane R/r (ball membrane; FEM reference at the source mesh)")
         ax.set_ylabel(f"ball − FEM, mean q over {wl} (kPa)")
         ax.set_title("Ball − FEM membrane, paired by seed (± 1 SE)")
-        ax.legend(loc="lower right")
+        ax.legend(loc="upper center", fontsize=8)
         fig.tight_layout()
         fig.savefig(args.figure, dpi=110)
 
