@@ -18,7 +18,7 @@ ThreadCountTuner::ThreadCountTuner(int fixed, int available, ThreadTrialSettings
   }
   cost_.assign(candidates_.size(), 0.0);
   steps_.assign(candidates_.size(), 0);
-  current_ = candidates_.front();
+  current_ = 0;
   holding_ = !automatic();
   samples_.reserve(static_cast<std::size_t>(settings_.trial_steps));
 }
@@ -26,7 +26,7 @@ ThreadCountTuner::ThreadCountTuner(int fixed, int available, ThreadTrialSettings
 void ThreadCountTuner::start_trial(std::size_t k) {
   trial_ = k;
   holding_ = false;
-  current_ = candidates_[k];
+  current_ = k;
   samples_.clear();
   phase_steps_ = 0;
 }
@@ -37,14 +37,13 @@ void ThreadCountTuner::choose() {
   std::size_t pick = 0;
   for (std::size_t k = 0; k < cost_.size(); ++k)
     if (cost_[k] <= 1.03 * best) pick = k;  // candidates descend: the last within 3 % has the fewest threads
-  current_ = candidates_[pick];
+  current_ = pick;
   holding_ = true;
   phase_steps_ = 0;
 }
 
 void ThreadCountTuner::record(double seconds) {
-  const auto k = static_cast<std::size_t>(std::find(candidates_.begin(), candidates_.end(), current_) - candidates_.begin());
-  ++steps_[k];
+  ++steps_[current_];
   if (!automatic()) return;
   ++phase_steps_;
   if (holding_) {

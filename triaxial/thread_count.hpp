@@ -22,7 +22,7 @@ class ThreadCountTuner {
   // fixed > 0: always `fixed` threads, nothing timed; fixed = 0: chooses among available, available / 2, ..., 1.
   ThreadCountTuner(int fixed, int available, ThreadTrialSettings settings = {});
 
-  int threads() const { return current_; }  // for the next step
+  int threads() const { return candidates_[current_]; }  // for the next step
   void record(double seconds);              // wall time of the step just run at threads()
   bool automatic() const { return candidates_.size() > 1; }
   // A new trial from the next step (a new stage: another mix of work).
@@ -44,7 +44,7 @@ class ThreadCountTuner {
   std::vector<std::int64_t> steps_; // per candidate, steps run at it
   std::size_t trial_ = 0;           // candidate under trial
   bool holding_ = false;
-  int current_ = 1;
+  std::size_t current_ = 0;         // candidate stepping now
   std::int64_t phase_steps_ = 0;    // steps in the current trial or hold
 };
 
