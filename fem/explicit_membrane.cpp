@@ -156,7 +156,7 @@ double ExplicitMembrane::compute_forces() {
 #pragma omp for schedule(static)
     for (int e = 0; e < ne; ++e) {
       const auto& t = triangles_[e];
-      const SvkResponse r = svk_response(elements_[e], elasticity_, params_.material.thickness, {x_[t[0]], x_[t[1]], x_[t[2]]});
+      const SvkResponse r = membrane_response(params_.law, elements_[e], elasticity_, params_.material.thickness, {x_[t[0]], x_[t[1]], x_[t[2]]});
       element_force_[e] = r.force;
       element_energy_[e] = r.energy;
       if (params_.bending) {

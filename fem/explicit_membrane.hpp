@@ -1,5 +1,6 @@
 #pragma once
-// The FEM membrane for coupled dynamics: total-Lagrangian SVK triangles (fem/membrane_svk),
+// The FEM membrane for coupled dynamics: total-Lagrangian triangles, SVK (fem/membrane_svk) or
+// the Biot law (fem/membrane_law),
 // lumped nodal masses rho t A / 3, optional mass scaling, mass-proportional viscous
 // damping, prescribed-velocity nodes (clamped bands), integrated by velocity Verlet in
 // the same three phases as the DEM step so one time loop can drive both (with bending, the
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "fem/corotated_dkt.hpp"
+#include "fem/membrane_law.hpp"
 #include "fem/membrane_material.hpp"
 #include "fem/membrane_svk.hpp"
 #include "meshes/surface_mesh.hpp"
@@ -22,6 +24,7 @@ namespace flexmem::fem {
 
 struct ExplicitMembraneParams {
   MembraneMaterial material;
+  MembraneLaw law = MembraneLaw::svk;  // large-strain law (fem/membrane_law.hpp); equal at small strain
   double density = 1000.0;      // kg/m^3, rho of the membrane material
   double mass_scaling = 1.0;    // >= 1, multiplies every nodal mass (raises the stable step)
   double damping_rate = 0.0;    // 1/s, alpha >= 0: damping force -alpha m v on every node

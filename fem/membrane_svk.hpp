@@ -1,8 +1,8 @@
 #pragma once
 // Total-Lagrangian constant-strain triangle with a St Venant-Kirchhoff plane-stress
 // material, for the explicit dynamic membrane: exact under large rotations, and equal to
-// the linear CST for small displacements. SVK is chosen because the triaxial membrane
-// strains stay moderate (a few percent of bulging) while the rotations do not.
+// the linear CST for small displacements. At large stretch it stiffens (fem/membrane_law.hpp
+// has the Biot law, linear in the stretch, for comparison).
 #include <Eigen/Core>
 #include <array>
 

@@ -87,6 +87,7 @@ struct MembraneParameters {
   std::string area_term = "auto";         // auto | on | off (ball membrane, dem/area_term.hpp)
   std::string pressure_surface = "contact";  // Eq. 27 on the contact surface or on the "nodes"
   std::string placement = "handover";     // touching, taking over from the cylinder; or "gap" (R_wall + gap r, fixed)
+  std::string fem_law = "svk";            // FEM membrane: large-strain law, svk | biot (fem/membrane_law.hpp)
   bool bending = false;                   // FEM membrane: DKT plate bending with nodal rotations (fem/corotated_dkt)
 };
 

@@ -21,6 +21,7 @@ fem::ExplicitMembraneParams membrane_params(const TriaxialCase& c, double mass_s
   const MembraneParameters& mp = c.membrane;
   fem::ExplicitMembraneParams params;
   params.material = {mp.young_modulus, mp.poisson, mp.thickness};
+  params.law = fem::membrane_law(mp.fem_law);
   params.density = mp.density;
   params.mass_scaling = mass_scaling;
   params.local_damping = mp.local_damping;  // as for the membrane balls: a like-for-like comparison
