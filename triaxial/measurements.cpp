@@ -170,7 +170,7 @@ Snapshot TriaxialRun::take_snapshot(double strain) const {
     const MembraneParameters& mp = case_.membrane;
     s.membrane = membrane_fields(record_.membrane_triangles, record_.membrane_reference, record_.shear_start_membrane,
                                  s.membrane_position, boundary_->membrane_contact_forces(),
-                                 {mp.young_modulus, mp.poisson, mp.thickness});
+                                 {mp.young_modulus, mp.poisson, mp.thickness}, fem::membrane_law(mp.fem_law));
   }
   if (!s.membrane_position.empty()) {
     const triaxial::MembraneProfile pr = profile(s.membrane_position);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "fem/membrane_law.hpp"
 #include "fem/membrane_svk.hpp"
 #include "fem/triangle_frame.hpp"
 
@@ -30,7 +31,8 @@ Eigen::Vector2d in_plane(const fem::TriangleFrame& frame, const Vec3& global) {
 
 MembraneFields membrane_fields(const std::vector<std::array<int, 3>>& tri, const std::vector<Vec3>& X,
                                const std::vector<Vec3>& shear_start, const std::vector<Vec3>& x,
-                               const std::vector<Vec3>& contact_force, const fem::MembraneMaterial& material) {
+                               const std::vector<Vec3>& contact_force, const fem::MembraneMaterial& material,
+                               fem::MembraneLaw law) {
   const std::size_t n = x.size();
   if (X.size() != n || (!shear_start.empty() && shear_start.size() != n) ||
       (!contact_force.empty() && contact_force.size() != n)) {
@@ -55,7 +57,7 @@ MembraneFields membrane_fields(const std::vector<std::array<int, 3>>& tri, const
     // The SVK triangle's reference frame is make_triangle_frame's: project the cylinder directions on it.
     const fem::TriangleFrame frame = fem::make_triangle_frame(X[a], X[b], X[c]);
     const fem::SvkTriangle element = fem::make_svk_triangle(X[a], X[b], X[c]);
-    const fem::SvkResponse r = fem::svk_response(element, elasticity, t, {x[a], x[b], x[c]});
+    const fem::SvkResponse r = fem::membrane_response(law, element, elasticity, t, {x[a], x[b], x[c]});
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> strain(r.green_strain, Eigen::EigenvaluesOnly);
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> stress(r.second_stress, Eigen::EigenvaluesOnly);
     f.strain_major[e] = strain.eigenvalues()[1];

@@ -1,12 +1,13 @@
 #pragma once
 // Fields on the membrane mesh for the snapshots, the same for every membrane (bonded balls or FEM):
 // node displacements, each triangle's in-plane Green-Lagrange strains against its installed shape
-// and the plane-stress tension of the membrane's material (E, nu, t), and the contact pressure the
+// and the plane-stress tension of the membrane's material (E, nu, t, large-strain law), and the contact pressure the
 // specimen exerts on each node. Geometry only: the boundary hands in its nodes and contact forces.
 #include <Eigen/Core>
 #include <array>
 #include <vector>
 
+#include "fem/membrane_law.hpp"
 #include "fem/membrane_material.hpp"
 
 namespace flexmem::triaxial {
@@ -27,6 +28,7 @@ struct MembraneFields {
 // flexmem::Error if the node arrays differ in size or a reference triangle is degenerate.
 MembraneFields membrane_fields(const std::vector<std::array<int, 3>>& triangles, const std::vector<Eigen::Vector3d>& reference,
                                const std::vector<Eigen::Vector3d>& shear_start, const std::vector<Eigen::Vector3d>& current,
-                               const std::vector<Eigen::Vector3d>& contact_force, const fem::MembraneMaterial& material);
+                               const std::vector<Eigen::Vector3d>& contact_force, const fem::MembraneMaterial& material,
+                               fem::MembraneLaw law = fem::MembraneLaw::svk);
 
 }  // namespace flexmem::triaxial

@@ -78,6 +78,19 @@ TEST_CASE("membrane fields: uniform radial expansion gives hoop strain, no axial
   }
 }
 
+TEST_CASE("membrane fields: with the Biot law the tension follows the stretch linearly", "[fields]") {
+  // Hoop stretch 1.2, axial 1: Biot strain 0.2 hoop; T = E / (1 - nu^2) 0.2 and S = T / 1.2, so
+  // t S = 1.25e6 / 0.91 * 0.2 * 3e-4 / 1.2 = 68.681 N/m (SVK on the same stretch: 412.09 * 0.22 = 90.66 N/m).
+  const fem::MembraneMaterial material{1.25e6, 0.3, 3e-4};
+  const Expanded x = expanded_cylinder(0.0126, 0.2);
+  const MembraneFields f = triaxial::membrane_fields(x.hex.mesh.triangles, x.hex.mesh.nodes, x.shear_start, x.current, {},
+                                                     material, fem::MembraneLaw::biot);
+  for (std::size_t k = 0; k < f.tension_hoop.size(); ++k) {
+    CHECK(f.strain_hoop[k] == Approx(0.22).epsilon(1e-9));  // the strains stay Green-Lagrange
+    CHECK(f.tension_hoop[k] == Approx(68.681).epsilon(3e-3));
+  }
+}
+
 TEST_CASE("membrane fields: contact pressure is the outward node force over the node's area", "[fields]") {
   // A closed cylinder of radius R pressed from inside by p: on a node of the fine mesh the
   // radial force p A_node (A_node: a third of the adjacent triangles) is read back as p, to
