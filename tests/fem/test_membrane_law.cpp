@@ -11,6 +11,7 @@
 #include "fem/explicit_membrane.hpp"
 #include "fem/membrane_law.hpp"
 #include "fem/membrane_material.hpp"
+#include "tests/fem/membrane_triangle_fixture.hpp"
 #include "tests/support/flat_meshes.hpp"
 
 using namespace flexmem::fem;
@@ -18,9 +19,8 @@ using Eigen::Vector3d;
 
 namespace {
 
-const double kE = 1.25e6, kNu = 0.2, kT = 3e-4;
-const std::array<Vector3d, 3> kReference = {Vector3d(0.001, 0.002, 0.0), Vector3d(0.0025, 0.0021, 0.0003),
-                                            Vector3d(0.0012, 0.0034, -0.0002)};
+const double kE = flexmem::testing::kMembraneE, kNu = flexmem::testing::kMembraneNu, kT = flexmem::testing::kMembraneT;
+const std::array<Vector3d, 3>& kReference = flexmem::testing::kTiltedTriangle;
 
 // A large, general deformation: stretches of 10-30 % with shear.
 std::array<Vector3d, 3> stretched() {
@@ -36,13 +36,14 @@ TEST_CASE("membrane law: names, and a bad name is refused naming it", "[fem][law
   CHECK_THROWS_WITH(membrane_law("neo"), Catch::Contains("\"neo\"") && Catch::Contains("biot"));
 }
 
-TEST_CASE("biot membrane: a rigid rotation and translation stores no energy and no force", "[fem][law]") {
+TEST_CASE("membrane laws: a rigid rotation and translation stores no energy and no force", "[fem][law][svk]") {
+  const MembraneLaw law = GENERATE(MembraneLaw::svk, MembraneLaw::biot);
   const SvkTriangle element = make_svk_triangle(kReference[0], kReference[1], kReference[2]);
   const Eigen::Matrix3d C = plane_stress_matrix(kE, kNu);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(2.3, Vector3d(-0.4, 0.2, 0.9).normalized()).toRotationMatrix();
   std::array<Vector3d, 3> x;
   for (int k = 0; k < 3; ++k) x[k] = R * kReference[k] + Vector3d(-0.3, 0.1, 0.2);
-  const SvkResponse r = biot_response(element, C, kT, x);
+  const SvkResponse r = membrane_response(law, element, C, kT, x);
   CHECK(std::abs(r.energy) < 1e-20);
   for (const auto& f : r.force) CHECK(f.norm() < 1e-12);
 }

@@ -1,4 +1,4 @@
-// Total-Lagrangian SVK membrane triangle: frame invariance, consistency of force and
+// Total-Lagrangian SVK membrane triangle (frame invariance: test_membrane_law.cpp): consistency of force and
 // tangent with the energy (finite differences), small-strain limit = linear CST, and a
 // large uniaxial stretch against the hand-derived SVK stress.
 #include <catch2/catch.hpp>
@@ -9,15 +9,15 @@
 #include "fem/cst.hpp"
 #include "fem/membrane_material.hpp"
 #include "fem/membrane_svk.hpp"
+#include "tests/fem/membrane_triangle_fixture.hpp"
 
 using namespace flexmem::fem;
 using Eigen::Vector3d;
 
 namespace {
 
-const double kE = 1.25e6, kNu = 0.2, kT = 3e-4;
-const std::array<Vector3d, 3> kReference = {Vector3d(0.001, 0.002, 0.0), Vector3d(0.0025, 0.0021, 0.0003),
-                                            Vector3d(0.0012, 0.0034, -0.0002)};
+const double kE = flexmem::testing::kMembraneE, kNu = flexmem::testing::kMembraneNu, kT = flexmem::testing::kMembraneT;
+const std::array<Vector3d, 3>& kReference = flexmem::testing::kTiltedTriangle;
 
 std::array<Vector3d, 3> deformed() {
   return {kReference[0] + Vector3d(1e-5, -2e-5, 3e-5), kReference[1] + Vector3d(6e-5, 1e-5, -2e-5),
@@ -25,17 +25,6 @@ std::array<Vector3d, 3> deformed() {
 }
 
 }  // namespace
-
-TEST_CASE("svk membrane: a rigid rotation and translation stores no energy and no force", "[fem][svk]") {
-  const SvkTriangle element = make_svk_triangle(kReference[0], kReference[1], kReference[2]);
-  const Eigen::Matrix3d C = plane_stress_matrix(kE, kNu);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
-  std::array<Vector3d, 3> x;
-  for (int k = 0; k < 3; ++k) x[k] = R * kReference[k] + Vector3d(0.1, -0.2, 0.05);
-  const SvkResponse r = svk_response(element, C, kT, x);
-  CHECK(std::abs(r.energy) < 1e-20);
-  for (const auto& f : r.force) CHECK(f.norm() < 1e-12);
-}
 
 TEST_CASE("svk membrane: force is minus the energy gradient, tangent is the force derivative", "[fem][svk]") {
   const SvkTriangle element = make_svk_triangle(kReference[0], kReference[1], kReference[2]);
