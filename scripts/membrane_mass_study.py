@@ -10,7 +10,7 @@ Every DIR is an --out folder of `flexmem compare --seeds ...`; an arm is the BOU
 standard deviation / sqrt(n)) over the seeds of the mean q over the window (trapezoid on a 0.2 % grid), of q, eps_v
 and the barrelling at the --at strains, the release steps and the measured over the applied sigma_3 on the first
 shearing row. --pair A B: B - A seed by seed (seeds in both). --figure: the window mean q against the membrane mass
-(log axis), +-1 standard error: one curve per --curve NAME LABEL,LABEL,... (the arms it joins), or one per boundary.
+(log axis), +-1 standard error: one curve per --curve NAME "LABEL;LABEL;..." (the arms it joins), or one per boundary.
 Markdown tables on stdout.
 """
 import argparse
@@ -121,7 +121,7 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        curves = [(name, labels.split(",")) for name, labels in a.curve]
+        curves = [(name, labels.split(";")) for name, labels in a.curve]
         if not curves:
             curves = [(f"{b} membrane", [l for l, (bb, _) in arms.items() if bb == b]) for b in ("ball", "fem")]
         markers = "osD^v<>"
