@@ -15,7 +15,9 @@ const std::vector<std::string>& membrane_law_names() {
 MembraneLaw membrane_law(const std::string& name) {
   if (name == "svk") return MembraneLaw::svk;
   if (name == "biot") return MembraneLaw::biot;
-  throw Error("FEM membrane law \"" + name + "\": not one of \"svk\", \"biot\"");
+  std::string choices;
+  for (const std::string& n : membrane_law_names()) choices += (choices.empty() ? "\"" : ", \"") + n + "\"";
+  throw Error("FEM membrane law \"" + name + "\": not one of " + choices);
 }
 
 SvkResponse biot_response(const SvkTriangle& e, const Eigen::Matrix3d& C, double t, const std::array<Eigen::Vector3d, 3>& x) {

@@ -155,7 +155,7 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.membrane.pressure_surface; }, {"contact", "nodes"});
   add("membrane.placement", "", {}, "installation: handover = touching the outermost particle (no pre-load), free under pressure while the cylinder servo hands its load over; gap = fixed at R_wall + gap r (ball) / R_wall + t/2 (fem), cylinder removed",
       [](TriaxialCase& c) { return &c.membrane.placement; }, {"handover", "gap"});
-  add("membrane.fem_law", "", {}, "FEM membrane: large-strain law, svk = St Venant-Kirchhoff (stiffens in stretch: uniaxial nominal stress E lambda (lambda^2 - 1) / 2), biot = nominal stress linear in the stretch (E (lambda - 1)), as the ball membrane's linear bonds; equal at small strain; the ball membrane and the rigid wall do not use it",
+  add("membrane.fem_law", "", {}, "FEM membrane: large-strain law, svk = St Venant-Kirchhoff (stiffens in stretch: uniaxial nominal stress E lambda (lambda^2 - 1) / 2), biot = nominal stress linear in the stretch (E (lambda - 1)), as the ball membrane's linear bonds; equal at small strain; the ball membrane's bonds and the rigid wall do not use it (the snapshot tension fields of either membrane do)",
       [](TriaxialCase& c) { return &c.membrane.fem_law; }, fem::membrane_law_names());
   add("membrane.bending", "", {}, "FEM membrane only: DKT plate bending (stiffness E t^3 / 12 (1 - nu^2)) with nodal rotations, the explicit counterpart of the static CST + DKT shell (docs/explicit_bending.md); false = membrane forces only",
       [](TriaxialCase& c) { return &c.membrane.bending; });
