@@ -21,18 +21,13 @@ MembraneLaw membrane_law(const std::string& name) {
 }
 
 SvkResponse biot_response(const SvkTriangle& e, const Eigen::Matrix3d& C, double t, const std::array<Eigen::Vector3d, 3>& x) {
-  Eigen::Matrix<double, 3, 2> edges;
-  edges.col(0) = x[1] - x[0];
-  edges.col(1) = x[2] - x[0];
-  const Eigen::Matrix<double, 3, 2> F = edges * e.inverse_reference_edges;
+  const Eigen::Matrix<double, 3, 2> F = deformation_gradient(e, x);
   const Eigen::Matrix2d right = F.transpose() * F;
   // Square root of a 2 x 2 symmetric positive definite matrix: (C + sqrt(det C) I) / sqrt(tr C + 2 sqrt(det C)).
   const double root_det = std::sqrt(right.determinant());
   const Eigen::Matrix2d U = (right + root_det * Eigen::Matrix2d::Identity()) / std::sqrt(right.trace() + 2.0 * root_det);
   const Eigen::Matrix2d B = U - Eigen::Matrix2d::Identity();
-  const Eigen::Vector3d s = C * Eigen::Vector3d(B(0, 0), B(1, 1), 2.0 * B(0, 1));
-  Eigen::Matrix2d T;
-  T << s[0], s[2], s[2], s[1];
+  const Eigen::Matrix2d T = plane_stress(C, B);
   SvkResponse r;
   r.green_strain = 0.5 * (right - Eigen::Matrix2d::Identity());
   // T is coaxial with U (isotropic law), so S = U^-1 T is symmetric; symmetrised against round-off.
@@ -40,8 +35,7 @@ SvkResponse biot_response(const SvkTriangle& e, const Eigen::Matrix3d& C, double
   r.second_stress = 0.5 * (S + S.transpose());
   const double volume = e.reference_area * t;
   r.energy = 0.5 * volume * (T.array() * B.array()).sum();
-  const Eigen::Matrix<double, 3, 2> H = -volume * (F * r.second_stress) * e.inverse_reference_edges.transpose();
-  r.force = {-(H.col(0) + H.col(1)), H.col(0), H.col(1)};
+  r.force = element_nodal_forces(e, t, F, r.second_stress);
   return r;
 }
 

@@ -24,6 +24,17 @@ struct SvkResponse {
   Eigen::Matrix2d second_stress;         // S (second Piola-Kirchhoff), Pa
 };
 
+// In-plane deformation gradient F = Ds Dm^-1 (3 x 2) of the element at current positions x.
+Eigen::Matrix<double, 3, 2> deformation_gradient(const SvkTriangle& element, const std::array<Eigen::Vector3d, 3>& x);
+
+// Plane-stress law on a symmetric 2 x 2 strain measure: `elasticity` applied on [X11, X22, 2 X12].
+Eigen::Matrix2d plane_stress(const Eigen::Matrix3d& elasticity, const Eigen::Matrix2d& strain);
+
+// Internal nodal forces -dEnergy/dx of an element whose first Piola-Kirchhoff stress is F S.
+std::array<Eigen::Vector3d, 3> element_nodal_forces(const SvkTriangle& element, double thickness,
+                                                    const Eigen::Matrix<double, 3, 2>& F,
+                                                    const Eigen::Matrix2d& second_stress);
+
 // `elasticity`: plane-stress matrix on [E11, E22, 2 E12] (fem/membrane_material.hpp).
 SvkResponse svk_response(const SvkTriangle& element, const Eigen::Matrix3d& elasticity, double thickness,
                          const std::array<Eigen::Vector3d, 3>& x);
