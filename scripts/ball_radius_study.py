@@ -57,8 +57,15 @@ def run_measures(folder, seed, boundary, strains, window):
         return None
     e = h["axial_strain"]
     grid = np.linspace(window[0], window[1], int(round((window[1] - window[0]) / 0.002)) + 1)
+    def window_mean(column):  # trapezoid mean over the window
+        return np.trapz(np.interp(grid, e, column), grid) / (window[1] - window[0])
+
     out = {
-        "mean_q": np.trapz(np.interp(grid, e, h["q_Pa"]), grid) / (window[1] - window[0]) * 1e-3,
+        "mean_q": window_mean(h["q_Pa"]) * 1e-3,
+        "mean_sigma1": window_mean(h["sigma1_Pa"]) * 1e-3,
+        "mean_sigma3_measured": window_mean(h["sigma3_measured_Pa"]) * 1e-3,
+        "mean_q_measured": window_mean(h["q_measured_Pa"]) * 1e-3,
+        "mean_stress_ratio": window_mean(h["sigma1_Pa"] / h["sigma3_measured_Pa"]),
         "q": np.interp(strains, e, h["q_Pa"]) * 1e-3,
         "eps_v": np.interp(strains, e, h["volumetric_strain"]) * 100.0,
         "eps_v_voronoi": np.interp(strains, e, h["volumetric_strain_voronoi"]) * 100.0,

@@ -3,6 +3,7 @@
 
     /usr/bin/python3 scripts/membrane_mass_study.py --arm LABEL BOUNDARY DIR [--arm ...]
         [--pair LABEL_A LABEL_B ...] [--window 0.02,0.06] [--at 0.02,0.04,0.06] [--figure PATH] [--title TEXT]
+        [--confinement]
 
 Every DIR is an --out folder of `flexmem compare --seeds ...`; an arm is the BOUNDARY (ball or fem) runs in it
 (DIR/seed-<n>/BOUNDARY). The membrane mass of each run is read from its notes (FEM: "membrane mass"; ball: balls x
@@ -11,6 +12,9 @@ standard deviation / sqrt(n)) over the seeds of the mean q over the window (trap
 and the barrelling at the --at strains, the release steps and the measured over the applied sigma_3 on the first
 shearing row. --pair A B: B - A seed by seed (seeds in both). --figure: the window mean q against the membrane mass
 (log axis), +-1 standard error: one curve per --curve NAME "LABEL;LABEL;..." (the arms it joins), or one per boundary.
+--confinement: also, per arm and pair, the window means of sigma_1, of the measured sigma_3 (the membrane's contact
+force on the particles over 2 pi R H), of q on that sigma_3 and of the stress ratio sigma_1 / measured sigma_3: is a
+difference in q one of the confinement the membrane delivers, or of the specimen's strength at a given confinement?
 Markdown tables on stdout.
 """
 import argparse
@@ -58,6 +62,24 @@ def read_arm(boundary, folder, strains, window):
     return runs
 
 
+CONFINEMENT = [("mean_sigma1", "sigma_1 (kPa)", 2), ("mean_sigma3_measured", "measured sigma_3 (kPa)", 2),
+               ("mean_q_measured", "q on the measured sigma_3 (kPa)", 2), ("mean_stress_ratio", "sigma_1 / measured sigma_3", 3)]
+
+
+def print_confinement(arms, pairs, pct):
+    print()
+    print(f"| arm (window means over {pct}) | " + " | ".join(name for _, name, _ in CONFINEMENT) + " |")
+    print("| --- |" + " --- |" * len(CONFINEMENT))
+    for label, (_, runs) in arms.items():
+        seeds = sorted(runs)
+        print(f"| {label} | " + " | ".join(text([runs[s][k] for s in seeds], d, False) for k, _, d in CONFINEMENT) + " |")
+    for la, lb in pairs:
+        ra, rb = arms[la][1], arms[lb][1]
+        seeds = sorted(set(ra) & set(rb))
+        print(f"| {lb} − {la} (paired, seeds {','.join(map(str, seeds))}) | "
+              + " | ".join(text([rb[s][k] - ra[s][k] for s in seeds], d) for k, _, d in CONFINEMENT) + " |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--arm", nargs=3, action="append", metavar=("LABEL", "BOUNDARY", "DIR"), required=True)
@@ -67,6 +89,7 @@ def main():
     ap.add_argument("--figure")
     ap.add_argument("--curve", nargs=2, action="append", default=[], metavar=("NAME", "LABELS"))
     ap.add_argument("--title", default="")
+    ap.add_argument("--confinement", action="store_true")
     a = ap.parse_args()
     window = [float(x) for x in a.window.split(",")]
     strains = [float(x) for x in a.at.split(",")]
@@ -115,6 +138,9 @@ def main():
             ev = " / ".join(text([rb[s]["eps_v"][k] - ra[s]["eps_v"][k] for s in seeds], 2) for k in range(len(strains)))
             br = " / ".join(text([rb[s]["barrelling"][k] - ra[s]["barrelling"][k] for s in seeds], 2) for k in range(len(strains)))
             print(f"| {lb} − {la} | {','.join(map(str, seeds))} | **{text(d, 2)}** | {per} | {q} | {ev} | {br} |")
+
+    if a.confinement:
+        print_confinement(arms, a.pair, f"{window[0] * 100:g}–{window[1] * 100:g} %")
 
     if a.figure:
         import matplotlib

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "triaxial/fabric.hpp"
+#include "triaxial/membrane_axial_force.hpp"
 #include "triaxial/specimen_volume.hpp"
 #include "triaxial/strains.hpp"
 #include "core/error.hpp"
@@ -106,6 +107,10 @@ HistoryRow TriaxialRun::measure() {
   r.q_measured = triaxial::deviator_stress(r.sigma1, r.sigma3_measured);
   r.p = triaxial::mean_stress(r.sigma1, r.sigma3_applied);
   r.membrane_unbalanced_ratio = boundary_->unbalanced_ratio();
+  const MembraneAxialForce axial_share =
+      membrane_axial_force(boundary_->membrane_positions(), boundary_->membrane_contact_forces(), 0.5 * (top_z() + bottom_z()));
+  r.membrane_axial_force_upper = axial_share.upper;
+  r.membrane_axial_force_lower = axial_share.lower;
   const triaxial::CoordinationNumber z = triaxial::coordination_number(cs.pairs, n);
   r.coordination = z.mean;
   r.coordination_mechanical = z.mechanical;

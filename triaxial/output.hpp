@@ -39,6 +39,10 @@ struct HistoryRow {
   // The measurement basis shared by every boundary: the lab area sigma1 uses, sigma1 over the mean
   // section V / H beside it, q with the measured sigma3, and the membrane nodes' unbalanced force.
   double area_lab = 0, sigma1_mean_section = 0, q_measured = 0, membrane_unbalanced_ratio = 0;  // m^2, Pa, Pa, -
+  // Axial (z) force the membrane's contacts exert on the specimen, summed over the membrane nodes
+  // above / below mid-height; NaN without a membrane. The platen forces and these balance the
+  // particles: top - bottom platen force = upper + lower.
+  double membrane_axial_force_upper = 0, membrane_axial_force_lower = 0;  // N
 
   std::vector<double> values() const;  // in column order, stage as its number
 };

@@ -111,6 +111,15 @@ void check_fields(const std::filesystem::path& dir, const TriaxialRecord& rec, c
   CHECK(mean > 0.0);
 }
 
+// The particles in equilibrium: what the platens push beyond each other is what the membrane pushes
+// axially (membrane_axial_force.hpp), to the particles' small unbalanced force.
+void check_axial_balance(const HistoryRow& r) {
+  INFO("top " << r.top_force << " N, bottom " << r.bottom_force << " N, membrane upper " << r.membrane_axial_force_upper
+              << " N, lower " << r.membrane_axial_force_lower << " N");
+  CHECK(r.top_force - r.bottom_force ==
+        Approx(r.membrane_axial_force_upper + r.membrane_axial_force_lower).margin(0.02 * r.top_force));
+}
+
 }  // namespace
 
 TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all walls", "[triaxial_run]") {
@@ -134,6 +143,7 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   // The rigid wall's servo keeps sigma_3 while shearing.
   CHECK(rec.history.back().wall_stress_lateral == Approx(target).epsilon(0.15));
   CHECK(rec.history.back().q > 0.0);
+  CHECK(std::isnan(rec.history.back().membrane_axial_force_upper));  // no membrane
   // Voronoi cells tile the walled cylinder in every row, from the generation on: their total is
   // pi R^2 H (to the 4096-gon's 2e-7), and while shearing the core's cells hold its spheres at a
   // porosity between dense and loose packing.
@@ -176,6 +186,7 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
   CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.02));
   CHECK(start->volume_radial == Approx(start->volume_divergence).epsilon(1e-9));  // signed Eqs. 28, 29: one closed surface
+  check_axial_balance(*start);
   // Voronoi cells closed by the same contact surface tile the volume Eq. 28 integrates.
   CHECK(rec.history.back().volume_voronoi == Approx(rec.history.back().volume_divergence).epsilon(1e-9));
   REQUIRE(rec.snapshots.size() == 2);
@@ -222,6 +233,7 @@ TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwi
   CHECK(start->sigma1 == Approx(c.test.confining_stress).epsilon(0.1));
   CHECK(start->sigma3_measured == Approx(c.test.confining_stress).epsilon(0.02));
   CHECK(has_note(rec, "release converged"));
+  check_axial_balance(*start);
   // The contact surface starts at the wall radius: pi R_wall^2 H bounds the Eq. 28 volume from
   // above once the pressure has pushed the membrane onto the specimen.
   const double R = 0.5 * c.specimen.diameter;

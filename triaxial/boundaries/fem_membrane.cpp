@@ -158,7 +158,10 @@ std::vector<Vec3> FemMembrane::membrane_positions() const {
 }
 
 std::vector<Vec3> FemMembrane::membrane_contact_forces() const {
-  return model_ ? model_->coupled.contact_reactions() : std::vector<Vec3>{};
+  if (!model_) return {};
+  const std::vector<Vec3>& f = model_->coupled.contact_reactions();
+  // Before the coupled system's first force evaluation no contact has pushed yet.
+  return f.empty() ? std::vector<Vec3>(model_->membrane.positions().size(), Vec3::Zero()) : f;
 }
 
 double FemMembrane::containment_radius() const {
