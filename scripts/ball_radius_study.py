@@ -57,6 +57,7 @@ def run_measures(folder, seed, boundary, strains, window):
         return None
     e = h["axial_strain"]
     grid = np.linspace(window[0], window[1], int(round((window[1] - window[0]) / 0.002)) + 1)
+
     def window_mean(column):  # trapezoid mean over the window
         return np.trapz(np.interp(grid, e, column), grid) / (window[1] - window[0])
 
@@ -66,6 +67,17 @@ def run_measures(folder, seed, boundary, strains, window):
         "mean_sigma3_measured": window_mean(h["sigma3_measured_Pa"]) * 1e-3,
         "mean_q_measured": window_mean(h["q_measured_Pa"]) * 1e-3,
         "mean_stress_ratio": window_mean(h["sigma1_Pa"] / h["sigma3_measured_Pa"]),
+    }
+    if "membrane_axial_force_upper_N" in h:  # histories of earlier versions lack these columns
+        up, low = h["membrane_axial_force_upper_N"], h["membrane_axial_force_lower_N"]
+        out["mean_axial_upper"] = window_mean(up)
+        out["mean_axial_lower"] = window_mean(low)
+        if "q_mid_height_Pa" in h:
+            q_mid = h["q_mid_height_Pa"]
+        else:  # the history column's definition, for runs of the version that wrote only the two forces
+            q_mid = 0.5 * (h["top_force_N"] - up + h["bottom_force_N"] + low) / h["area_lab_m2"] - h["sigma3_applied_Pa"]
+        out["mean_q_mid_height"] = window_mean(q_mid) * 1e-3
+    out |= {
         "q": np.interp(strains, e, h["q_Pa"]) * 1e-3,
         "eps_v": np.interp(strains, e, h["volumetric_strain"]) * 100.0,
         "eps_v_voronoi": np.interp(strains, e, h["volumetric_strain_voronoi"]) * 100.0,

@@ -15,6 +15,9 @@ shearing row. --pair A B: B - A seed by seed (seeds in both). --figure: the wind
 --confinement: also, per arm and pair, the window means of sigma_1, of the measured sigma_3 (the membrane's contact
 force on the particles over 2 pi R H), of q on that sigma_3 and of the stress ratio sigma_1 / measured sigma_3: is a
 difference in q one of the confinement the membrane delivers, or of the specimen's strength at a given confinement?
+With it the membrane's axial force on each half of the specimen (history columns membrane_axial_force_upper_N /
+_lower_N) and q at mid-height: the platen forces corrected by it, (F_top - upper + F_bottom + lower) / 2 over the lab
+area, minus the applied sigma_3: the axial load the specimen itself carries at mid-height.
 Markdown tables on stdout.
 """
 import argparse
@@ -63,7 +66,9 @@ def read_arm(boundary, folder, strains, window):
 
 
 CONFINEMENT = [("mean_sigma1", "sigma_1 (kPa)", 2), ("mean_sigma3_measured", "measured sigma_3 (kPa)", 2),
-               ("mean_q_measured", "q on the measured sigma_3 (kPa)", 2), ("mean_stress_ratio", "sigma_1 / measured sigma_3", 3)]
+               ("mean_q_measured", "q on the measured sigma_3 (kPa)", 2), ("mean_stress_ratio", "sigma_1 / measured sigma_3", 3),
+               ("mean_axial_upper", "membrane axial force on the upper half (N)", 2),
+               ("mean_axial_lower", "on the lower half (N)", 2), ("mean_q_mid_height", "q at mid-height (kPa)", 2)]
 
 
 def print_confinement(arms, pairs, pct):
@@ -72,12 +77,12 @@ def print_confinement(arms, pairs, pct):
     print("| --- |" + " --- |" * len(CONFINEMENT))
     for label, (_, runs) in arms.items():
         seeds = sorted(runs)
-        print(f"| {label} | " + " | ".join(text([runs[s][k] for s in seeds], d, False) for k, _, d in CONFINEMENT) + " |")
+        print(f"| {label} | " + " | ".join(text([runs[s].get(k, np.nan) for s in seeds], d, False) for k, _, d in CONFINEMENT) + " |")
     for la, lb in pairs:
         ra, rb = arms[la][1], arms[lb][1]
         seeds = sorted(set(ra) & set(rb))
         print(f"| {lb} − {la} (paired, seeds {','.join(map(str, seeds))}) | "
-              + " | ".join(text([rb[s][k] - ra[s][k] for s in seeds], d) for k, _, d in CONFINEMENT) + " |")
+              + " | ".join(text([rb[s].get(k, np.nan) - ra[s].get(k, np.nan) for s in seeds], d) for k, _, d in CONFINEMENT) + " |")
 
 
 def main():

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 scripts/plot_ensemble.py DIR [--title TEXT]
       ensemble_q.png, ensemble_volumetric_strain.png, ensemble_volumetric_strain_voronoi.png,
-      ensemble_core_porosity_voronoi.png, ensemble_barrelling.png, ensemble_anisotropy_a.png
+      ensemble_core_porosity_voronoi.png, ensemble_barrelling.png, ensemble_anisotropy_a.png, ensemble_q_mid_height.png
           mean of each group (boundary or swept value) vs axial strain, +-1 standard error band
       ensemble_differences.png
           differences between groups, paired by seed, +-1 standard error band (one panel per quantity)
@@ -33,6 +33,7 @@ QUANTITIES = [
     ("core_porosity_voronoi", "", "core-region porosity (Voronoi)", 1.0),
     ("barrelling", "", "barrelling: largest radius / mean end radius - 1 (%)", 100.0),
     ("anisotropy_a", "", "anisotropy degree a (Eq. 42)", 1.0),
+    ("q_mid_height", "_Pa", "q at mid-height: platen forces less the boundary's axial push (kPa)", 1e-3),
 ]
 
 

@@ -19,6 +19,7 @@
 #include "triaxial/boundary_state.hpp"
 #include "triaxial/case.hpp"
 #include "triaxial/cell.hpp"
+#include "triaxial/membrane_axial_force.hpp"
 #include "triaxial/output.hpp"
 #include "triaxial/voronoi_volume.hpp"
 
@@ -86,6 +87,10 @@ class LateralBoundary {
   virtual std::vector<Eigen::Vector3d> membrane_positions() const { return {}; }
   // Force the specimen exerts on each membrane node through contact, N (snapshot fields); empty without a membrane.
   virtual std::vector<Eigen::Vector3d> membrane_contact_forces() const { return {}; }
+  // Axial force the boundary's contacts exert on the specimen above / below mid_z, N (membrane_axial_force.hpp).
+  virtual MembraneAxialForce axial_contact_force(double mid_z) const {
+    return membrane_axial_force(membrane_positions(), membrane_contact_forces(), mid_z);
+  }
   // A specimen particle centre farther from the axis than this + radius_max has escaped, m.
   virtual double containment_radius() const = 0;
   // Checks of the boundary itself at output rows; throws flexmem::Error, may note.

@@ -107,10 +107,12 @@ HistoryRow TriaxialRun::measure() {
   r.q_measured = triaxial::deviator_stress(r.sigma1, r.sigma3_measured);
   r.p = triaxial::mean_stress(r.sigma1, r.sigma3_applied);
   r.membrane_unbalanced_ratio = boundary_->unbalanced_ratio();
-  const MembraneAxialForce axial_share =
-      membrane_axial_force(boundary_->membrane_positions(), boundary_->membrane_contact_forces(), 0.5 * (top_z() + bottom_z()));
-  r.membrane_axial_force_upper = axial_share.upper;
-  r.membrane_axial_force_lower = axial_share.lower;
+  const MembraneAxialForce side = boundary_->axial_contact_force(0.5 * (top_z() + bottom_z()));
+  r.membrane_axial_force_upper = side.upper;
+  r.membrane_axial_force_lower = side.lower;
+  // The axial force the specimen carries at mid-height, from the balance of each half, averaged.
+  const double mid_height = 0.5 * (top.normal_force - side.upper + bottom.normal_force + side.lower);
+  r.q_mid_height = triaxial::deviator_stress(mid_height / r.area_lab, r.sigma3_applied);
   const triaxial::CoordinationNumber z = triaxial::coordination_number(cs.pairs, n);
   r.coordination = z.mean;
   r.coordination_mechanical = z.mechanical;

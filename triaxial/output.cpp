@@ -142,7 +142,7 @@ const std::vector<std::string>& history_columns() {
       "wall_stress_top_Pa", "wall_stress_bottom_Pa", "wall_stress_lateral_Pa",
       "volume_voronoi_m3", "volumetric_strain_voronoi", "core_porosity_voronoi",
       "area_lab_m2", "sigma1_mean_section_Pa", "q_measured_Pa", "membrane_unbalanced_ratio",
-      "membrane_axial_force_upper_N", "membrane_axial_force_lower_N"};
+      "membrane_axial_force_upper_N", "membrane_axial_force_lower_N", "q_mid_height_Pa"};
   return columns;
 }
 
@@ -157,7 +157,7 @@ std::vector<double> HistoryRow::values() const {
           wall_stress_top, wall_stress_bottom, wall_stress_lateral,
           volume_voronoi, volumetric_strain_voronoi, core_porosity_voronoi,
           area_lab, sigma1_mean_section, q_measured, membrane_unbalanced_ratio,
-          membrane_axial_force_upper, membrane_axial_force_lower};
+          membrane_axial_force_upper, membrane_axial_force_lower, q_mid_height};
 }
 
 namespace {
@@ -175,7 +175,7 @@ HistoryRow row_from_values(const std::vector<double>& v) {
                     &r.wall_stress_top, &r.wall_stress_bottom, &r.wall_stress_lateral,
                     &r.volume_voronoi, &r.volumetric_strain_voronoi, &r.core_porosity_voronoi,
                     &r.area_lab, &r.sigma1_mean_section, &r.q_measured, &r.membrane_unbalanced_ratio,
-                    &r.membrane_axial_force_upper, &r.membrane_axial_force_lower})
+                    &r.membrane_axial_force_upper, &r.membrane_axial_force_lower, &r.q_mid_height})
     *f = v[k++];
   return r;
 }

@@ -43,6 +43,9 @@ struct HistoryRow {
   // above / below mid-height; NaN without a membrane. The platen forces and these balance the
   // particles: top - bottom platen force = upper + lower.
   double membrane_axial_force_upper = 0, membrane_axial_force_lower = 0;  // N
+  // q on the axial force at mid-height, (top - upper + bottom + lower) / 2, over area_lab: the load the
+  // specimen itself carries, whatever part of it the lateral boundary delivers through its sides.
+  double q_mid_height = 0;  // Pa
 
   std::vector<double> values() const;  // in column order, stage as its number
 };

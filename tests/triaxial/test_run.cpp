@@ -143,7 +143,9 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   // The rigid wall's servo keeps sigma_3 while shearing.
   CHECK(rec.history.back().wall_stress_lateral == Approx(target).epsilon(0.15));
   CHECK(rec.history.back().q > 0.0);
-  CHECK(std::isnan(rec.history.back().membrane_axial_force_upper));  // no membrane
+  // A frictionless cylinder pushes radially: no axial force on the specimen, q at mid-height is q.
+  CHECK(rec.history.back().membrane_axial_force_upper == 0.0);
+  CHECK(rec.history.back().q_mid_height == Approx(rec.history.back().q).epsilon(1e-12));
   // Voronoi cells tile the walled cylinder in every row, from the generation on: their total is
   // pi R^2 H (to the 4096-gon's 2e-7), and while shearing the core's cells hold its spheres at a
   // porosity between dense and loose packing.

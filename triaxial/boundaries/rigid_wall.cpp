@@ -42,6 +42,11 @@ VoronoiVolume RigidWall::voronoi_cells(const std::vector<Eigen::Vector3d>& centr
                         ctx_.dem.threads());
 }
 
+MembraneAxialForce RigidWall::axial_contact_force(double) const {
+  if (ctx_.c.walls.cylinder_friction == 0.0) return {0.0, 0.0};
+  return {triaxial_detail::nan, triaxial_detail::nan};
+}
+
 double RigidWall::sigma3_measured(const BoundaryVolumes&, double) const {
   dem::DemSystem& d = ctx_.dem;
   const int k = ctx_.cell.cylinder;

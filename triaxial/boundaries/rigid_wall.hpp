@@ -26,6 +26,9 @@ class RigidWall final : public LateralBoundary {
                               const CoreRegion& core) const override;
   double sigma3_measured(const BoundaryVolumes& volumes, double height) const override;
   double containment_radius() const override { return wall_radius(ctx_.dem, ctx_.cell); }
+  // A frictionless cylinder pushes radially: 0. With walls.cylinder_friction > 0 the engine keeps only
+  // the wall's total force, not where it acts: NaN.
+  MembraneAxialForce axial_contact_force(double mid_z) const override;
 
  private:
   BoundaryContext ctx_;
