@@ -106,6 +106,7 @@ void read_record(const io::H5File& f, const std::string& g, RunFolder& run) {
     s.arrays["membrane_displacement_install"] = doubles(f, sg + "/membrane/displacement_install", 3);
     s.arrays["membrane_displacement_shear"] = doubles(f, sg + "/membrane/displacement_shear", 3);
     s.arrays["membrane_contact_pressure"] = doubles(f, sg + "/membrane/contact_pressure", 0);
+    s.arrays["membrane_contact_force"] = doubles(f, sg + "/membrane/contact_force", 3);
     for (const char* name : {"strain_major", "strain_minor", "strain_hoop", "strain_axial", "tension_major", "tension_minor",
                              "tension_hoop", "tension_axial"})
       s.arrays[py::str(std::string("membrane_") + name)] = doubles(f, sg + "/membrane/" + name, 0);

@@ -22,6 +22,7 @@ TITLES = {
     "strain_hoop": "hoop strain E_hoop since installation", "strain_axial": "axial strain E_zz", "strain_major": "major strain",
     "strain_minor": "minor strain", "tension_hoop": "hoop tension (N/m)", "tension_axial": "axial tension (N/m)",
     "tension_major": "major tension (N/m)", "tension_minor": "minor tension (N/m)", "contact_pressure": "contact pressure (Pa)",
+    "contact_force": "membrane contact force on the specimen (N)",
     "displacement_install": "displacement since installation (m)", "displacement_shear": "displacement since the start of shear (m)",
     "mean_stress": "mean stress (Pa)", "contact_count": "contacts", "velocity": "speed (m/s)",
 }

@@ -81,6 +81,8 @@ MembraneFields membrane_fields(const std::vector<std::array<int, 3>>& tri, const
     }
   }
   if (!contact_force.empty()) {
+    f.contact_force.resize(n);
+    for (std::size_t k = 0; k < n; ++k) f.contact_force[k] = -contact_force[k];
     f.contact_pressure.assign(n, 0.0);
     for (std::size_t k = 0; k < n; ++k) {
       const double nn = node_normal[k].norm();

@@ -17,6 +17,8 @@ struct MembraneFields {
   std::vector<Eigen::Vector3d> displacement_install;  // m, since installation
   std::vector<Eigen::Vector3d> displacement_shear;    // m, since the start of shear (empty before)
   std::vector<double> contact_pressure;               // Pa, outward normal contact force over the node's area
+  std::vector<Eigen::Vector3d> contact_force;         // N, the membrane's contact force on the specimen (its z sums to
+                                                      // the history's membrane_axial_force_* columns)
   // Per triangle: principal and cylinder-frame (hoop, axial) Green-Lagrange strains E = (F^T F - I) / 2,
   // and tension t S (second Piola-Kirchhoff stress resultant, plane stress), N/m.
   std::vector<double> strain_major, strain_minor, strain_hoop, strain_axial;

@@ -93,6 +93,7 @@ void write_fields(io::H5File& f, const std::string& sg, const Snapshot& s) {
   write_vectors(f, sg + "/membrane/displacement_install", m.displacement_install);
   write_vectors(f, sg + "/membrane/displacement_shear", m.displacement_shear);
   write_scalars(f, sg + "/membrane/contact_pressure", m.contact_pressure);
+  write_vectors(f, sg + "/membrane/contact_force", m.contact_force);
   for (const auto& [name, field] : triangle_fields()) write_scalars(f, sg + "/membrane/" + name, m.*field);
 }
 
@@ -105,6 +106,7 @@ void read_fields(const io::H5File& f, const std::string& sg, Snapshot& s) {
   m.displacement_install = read_vectors(f, sg + "/membrane/displacement_install");
   m.displacement_shear = read_vectors(f, sg + "/membrane/displacement_shear");
   m.contact_pressure = read_scalars(f, sg + "/membrane/contact_pressure");
+  m.contact_force = read_vectors(f, sg + "/membrane/contact_force");
   for (const auto& [name, field] : triangle_fields()) m.*field = read_scalars(f, sg + "/membrane/" + name);
 }
 
@@ -347,6 +349,7 @@ std::string triaxial_xdmf(const TriaxialRecord& rec, const std::string& h5) {
       attribute("displacement_install", sg + "/membrane/displacement_install", m.displacement_install.size(), 3, "Node", nodes);
       attribute("displacement_shear", sg + "/membrane/displacement_shear", m.displacement_shear.size(), 3, "Node", nodes);
       attribute("contact_pressure", sg + "/membrane/contact_pressure", m.contact_pressure.size(), 1, "Node", nodes);
+      attribute("contact_force", sg + "/membrane/contact_force", m.contact_force.size(), 3, "Node", nodes);
       for (const auto& [name, field] : triangle_fields())
         attribute(name, sg + "/membrane/" + name, (m.*field).size(), 1, "Cell", cells);
       x << "    </Grid>\n";

@@ -59,6 +59,7 @@ void check_resumed_run(const std::filesystem::path& parts, const std::filesystem
   CHECK(rb.snapshots.back().particles.mean_stress == ra.snapshots.back().particles.mean_stress);
   CHECK(rb.snapshots.back().membrane.strain_hoop == ra.snapshots.back().membrane.strain_hoop);
   CHECK(rb.snapshots.back().membrane.contact_pressure == ra.snapshots.back().membrane.contact_pressure);
+  CHECK(rb.snapshots.back().membrane.contact_force == ra.snapshots.back().membrane.contact_force);
 }
 
 // Every field of the snapshots is named in triaxial.xdmf, which parses and matches the HDF5 shapes
@@ -73,7 +74,7 @@ void check_fields(const std::filesystem::path& dir, const TriaxialRecord& rec, c
   CHECK(pclose(pipe) == 0);
   for (const char* line : {"particles radius Node", "particles velocity Node", "particles displacement_shear Node",
                            "particles contact_count Node", "particles mean_stress Node", "membrane displacement_install Node",
-                           "membrane displacement_shear Node", "membrane contact_pressure Node", "membrane strain_major Cell",
+                           "membrane displacement_shear Node", "membrane contact_pressure Node", "membrane contact_force Node", "membrane strain_major Cell",
                            "membrane strain_minor Cell", "membrane strain_hoop Cell", "membrane strain_axial Cell",
                            "membrane tension_major Cell", "membrane tension_minor Cell", "membrane tension_hoop Cell",
                            "membrane tension_axial Cell"})
