@@ -70,6 +70,8 @@ def run_measures(folder, seed, boundary, strains, window):
     }
     if "membrane_axial_force_upper_N" in h:  # histories of earlier versions lack these columns
         up, low = h["membrane_axial_force_upper_N"], h["membrane_axial_force_lower_N"]
+        if boundary == "rigid" and np.all(np.isnan(up)) and frictionless_cylinder(run_dir):
+            up = low = np.zeros_like(up)  # the version that wrote NaN here: a frictionless wall pushes radially
         out["mean_axial_upper"] = window_mean(up)
         out["mean_axial_lower"] = window_mean(low)
         if "q_mid_height_Pa" in h:
@@ -100,6 +102,12 @@ def run_measures(folder, seed, boundary, strains, window):
         m = re.search(r"stage release stopped at settle.max_steps = (\d+).*?measured sigma_3 error ([0-9.e+-]+)", text)
         out["release"] = f"**max_steps {m.group(1)}** (sigma_3 error {m.group(2)})" if m else "?"
     return out
+
+
+def frictionless_cylinder(run_dir):
+    _, case = notes_and_case(run_dir)
+    m = re.search(r"^cylinder_friction = ([0-9.e+-]+)", case, re.M)
+    return m is None or float(m.group(1)) == 0.0  # the key's default is 0
 
 
 def seed_numbers(folder):

@@ -5,7 +5,7 @@
         [--pair LABEL_A LABEL_B ...] [--window 0.02,0.06] [--at 0.02,0.04,0.06] [--figure PATH] [--title TEXT]
         [--confinement]
 
-Every DIR is an --out folder of `flexmem compare --seeds ...`; an arm is the BOUNDARY (ball or fem) runs in it
+Every DIR is an --out folder of `flexmem compare --seeds ...`; an arm is the BOUNDARY (ball, fem or rigid) runs in it
 (DIR/seed-<n>/BOUNDARY). The membrane mass of each run is read from its notes (FEM: "membrane mass"; ball: balls x
 4/3 pi r^3 x membrane.density of the stored case x the mass scale). Per arm: the mean +- standard error (sample
 standard deviation / sqrt(n)) over the seeds of the mean q over the window (trapezoid on a 0.2 % grid), of q, eps_v
@@ -100,8 +100,8 @@ def main():
     strains = [float(x) for x in a.at.split(",")]
     arms = {}
     for label, boundary, folder in a.arm:
-        if boundary not in ("ball", "fem"):
-            sys.exit(f"--arm {label}: boundary '{boundary}' is not ball or fem")
+        if boundary not in ("ball", "fem", "rigid"):
+            sys.exit(f"--arm {label}: boundary '{boundary}' is not ball, fem or rigid")
         if not os.path.isdir(folder):
             sys.exit(f"--arm {label}: no folder {folder}")
         arms[label] = (boundary, read_arm(boundary, folder, strains, window))
