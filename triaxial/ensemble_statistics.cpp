@@ -84,7 +84,7 @@ const std::vector<EnsembleQuantity>& ensemble_quantities() {
       {"core_porosity_voronoi", "", [](const HistoryRow& r) { return r.core_porosity_voronoi; }},
       {"barrelling", "", [](const HistoryRow& r) { return r.barrelling; }},
       {"anisotropy_a", "", [](const HistoryRow& r) { return r.anisotropy; }},  // Eq. 42
-      {"q_mid_height", "_Pa", [](const HistoryRow& r) { return r.q_mid_height; }},  // the boundary's axial push removed
+      {"q_mid_height", "_Pa", [](const HistoryRow& r) { return r.q_mid_height; }},  // with the boundary's axial push added back
   };
   return q;
 }
