@@ -79,8 +79,9 @@ void add_triaxial_command(CLI::App& app) {
   add_case_options(*cmd, *o, "TOML case file (cases/*.toml)", "output folder (history.csv, triaxial.h5, triaxial.xdmf, checkpoint.h5, PNGs)");
   cmd->add_option("--resume", o->resume, "continue the interrupted run in this folder")->check(CLI::ExistingDirectory);
   cmd->add_flag("--reuse", o->reuse,
-                "keep a finished run of the same case in --out (nothing runs), continue an interrupted one; a run of another "
-                "case there is an error (default: a fresh run replaces it)");
+                "keep a finished run of the same case in --out (nothing runs), continue an interrupted one, carry one of the same "
+                "case to a larger test.final_axial_strain on from where it stopped; a run of another case there is an error "
+                "(default: a fresh run replaces it)");
   cmd->add_flag("--print-case", o->print_case, "print the resolved case (every key) as TOML and exit");
   cmd->add_option("--stop-after-steps", o->stop_after_steps, "testing: checkpoint and stop after this many steps")
       ->group("");  // hidden

@@ -11,6 +11,7 @@
 #include "io/child_processes.hpp"
 #include "triaxial/compare.hpp"
 #include "triaxial/ensemble_statistics.hpp"
+#include "triaxial/reuse_run.hpp"
 #include "triaxial/stop_signal.hpp"
 
 namespace flexmem::triaxial {
@@ -97,10 +98,15 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
       const std::filesystem::path dir = cases[k].out_dir / seed_folder(seed);
       const std::string text = to_toml(s);
       const std::filesystem::path file = dir / "case.toml";
-      if (std::filesystem::exists(file) && slurp(file) != text)
-        throw Error(file.string() + " holds another case than the one asked for (seed " + std::to_string(seed) +
-                    "); give another --out or remove " + dir.string());
-      bool finished = std::filesystem::exists(file);
+      // A seed run to a smaller final strain is carried on (extends_case); any other case is refused.
+      bool extended = false;
+      if (std::filesystem::exists(file) && slurp(file) != text) {
+        extended = extends_case(parse_triaxial_case(slurp(file), file.string()), s);
+        if (!extended)
+          throw Error(file.string() + " holds another case than the one asked for (seed " + std::to_string(seed) +
+                      "); give another --out or remove " + dir.string());
+      }
+      bool finished = std::filesystem::exists(file) && !extended;
       for (const std::string& b : boundaries_of(cases[k])) finished = finished && run_finished(dir / b);
       seeds.push_back({k, seed, dir, text, finished});
     }
@@ -122,7 +128,7 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
     // interrupted leaves no empty folders behind).
     auto prepare = [dir = s.dir, text = s.case_toml] {
       io::ensure_writable_directory(dir);
-      if (!std::filesystem::exists(dir / "case.toml")) io::write_file_atomically(dir / "case.toml", text);
+      if (!std::filesystem::exists(dir / "case.toml") || slurp(dir / "case.toml") != text) io::write_file_atomically(dir / "case.toml", text);
     };
     commands.push_back({{options.executable.string(), "compare", (s.dir / "case.toml").string(), "--out", s.dir.string(),
                          "--boundaries", boundary_list, "--threads", std::to_string(threads), "--no-plots", "--quiet"},

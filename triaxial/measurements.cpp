@@ -110,9 +110,7 @@ HistoryRow TriaxialRun::measure() {
   const MembraneAxialForce side = boundary_->axial_contact_force(0.5 * (top_z() + bottom_z()));
   r.membrane_axial_force_upper = side.upper;
   r.membrane_axial_force_lower = side.lower;
-  // The axial force the specimen carries at mid-height, from the balance of each half, averaged.
-  const double mid_height = 0.5 * (top.normal_force - side.upper + bottom.normal_force + side.lower);
-  r.q_mid_height = triaxial::deviator_stress(mid_height / r.area_lab, r.sigma3_applied);
+  r.q_mid_height = mid_height_deviator(r);
   const triaxial::CoordinationNumber z = triaxial::coordination_number(cs.pairs, n);
   r.coordination = z.mean;
   r.coordination_mechanical = z.mechanical;

@@ -7,6 +7,7 @@
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "core/error.hpp"
+#include "triaxial/strains.hpp"
 
 namespace flexmem::triaxial {
 
@@ -148,6 +149,12 @@ const std::vector<std::string>& history_columns() {
   return columns;
 }
 
+double mid_height_deviator(const HistoryRow& r) {
+  // The axial force the specimen carries at mid-height, from the balance of each half, averaged.
+  const double mid_height = 0.5 * (r.top_force - r.membrane_axial_force_upper + r.bottom_force + r.membrane_axial_force_lower);
+  return triaxial::deviator_stress(mid_height / r.area_lab, r.sigma3_applied);
+}
+
 std::vector<double> HistoryRow::values() const {
   return {static_cast<double>(stage), step, time, axial_strain, volumetric_strain, volumetric_strain_radial,
           sigma1, sigma3_applied, sigma3_measured, q, p,
@@ -258,13 +265,21 @@ TriaxialRecord read_record(const io::H5File& f, const std::string& group) {
   const std::string notes = f.read_string(g + "/notes");
   if (!notes.empty()) rec.notes = split(notes, '\n');
   const std::string columns = f.read_attribute_string(g + "/history/table", "columns");
-  if (columns != join(history_columns(), ",")) {
+  const std::vector<std::string>& now = history_columns();
+  // The columns before q_mid_height_Pa was added are read too: that column follows from the others.
+  const bool without_q_mid = now.back() == "q_mid_height_Pa" && columns == join(std::vector<std::string>(now.begin(), now.end() - 1), ",");
+  if (columns != join(now, ",") && !without_q_mid) {
     throw Error(f.path() + ": history columns differ from this flexmem version's; cannot resume");
   }
   const std::vector<double> table = f.read_doubles(g + "/history/table");
-  const std::size_t cols = history_columns().size();
-  for (std::size_t r = 0; r * cols < table.size(); ++r)
-    rec.history.push_back(row_from_values(std::vector<double>(table.begin() + r * cols, table.begin() + (r + 1) * cols)));
+  const std::size_t cols = now.size() - (without_q_mid ? 1 : 0);
+  for (std::size_t r = 0; r * cols < table.size(); ++r) {
+    std::vector<double> v(table.begin() + r * cols, table.begin() + (r + 1) * cols);
+    v.resize(now.size(), 0.0);
+    HistoryRow row = row_from_values(v);
+    if (without_q_mid) row.q_mid_height = mid_height_deviator(row);
+    rec.history.push_back(row);
+  }
   rec.membrane_triangles = unflatten_ints<3>(f.read_int64(g + "/membrane/triangles"));
   rec.membrane_reference = read_vectors(f, g + "/membrane/reference");
   rec.shear_start_particles = read_vectors(f, g + "/shear_start/particles");

@@ -50,6 +50,9 @@ struct HistoryRow {
   std::vector<double> values() const;  // in column order, stage as its number
 };
 
+// q at mid-height from the row's platen forces, the boundary's axial push and area_lab (HistoryRow::q_mid_height).
+double mid_height_deviator(const HistoryRow& r);
+
 // Column names with units, in order (the CSV header; also /history attribute "columns").
 const std::vector<std::string>& history_columns();
 

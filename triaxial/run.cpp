@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.hpp"
 #include "triaxial/stop_signal.hpp"
+#include "triaxial/reuse_run.hpp"
 #include "triaxial/strains.hpp"
 #include "core/error.hpp"
 
@@ -32,6 +33,26 @@ TriaxialRun::TriaxialRun(const std::filesystem::path& dir, const TriaxialOptions
   case_ = parse_triaxial_case(cp.record.case_toml, (dir / "checkpoint.h5:/record/case").string());
   restore(std::move(cp));
   note("resumed at step " + std::to_string(sys_->step_count()) + " (stage " + stage_name(st_.stage) + ")");
+}
+
+// The run in `dir` carried on to a larger final strain: back into the shear stage if it had finished.
+TriaxialRun::TriaxialRun(const std::filesystem::path& dir, const TriaxialCase& longer, const TriaxialOptions& o) : TriaxialRun(dir, o) {
+  if (!extends_case(case_, longer))
+    throw Error("the case asked for does not extend the run in " + dir.string() +
+                " (only a larger test.final_axial_strain, and snapshots beyond the strain reached, may differ)");
+  const double reached = case_.test.final_axial_strain;
+  validate(longer);
+  case_ = longer;  // the boundary's context refers to case_, so it sees the new final strain too
+  record_.case_toml = to_toml(case_);
+  if (st_.stage == TriaxialStage::done) {
+    // The shear stage's step count (the boundary's update intervals) runs from its first row, at strain 0.
+    const auto first = std::find_if(record_.history.begin(), record_.history.end(),
+                                    [](const HistoryRow& r) { return r.stage == TriaxialStage::shear; });
+    if (first == record_.history.end()) throw Error(dir.string() + ": a finished run without shearing rows cannot be extended");
+    st_.stage = TriaxialStage::shear;
+    st_.stage_start = static_cast<std::int64_t>(first->step);
+  }
+  note("extended from test.final_axial_strain = " + fmt("%g", reached) + " to " + fmt("%g", case_.test.final_axial_strain));
 }
 
 // A new run in options.out_dir that starts from a consolidated specimen with another boundary.

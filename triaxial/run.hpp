@@ -33,6 +33,8 @@ class TriaxialRun {
   TriaxialRun(const std::filesystem::path& dir, const TriaxialOptions& o);
   // A new run in o.out_dir that starts from a consolidated specimen with another boundary.
   TriaxialRun(TriaxialCheckpoint cp, const TriaxialCase& c, const TriaxialOptions& o);
+  // The run whose checkpoint is in `dir`, carried on there to the final strain of `longer` (extends_case).
+  TriaxialRun(const std::filesystem::path& dir, const TriaxialCase& longer, const TriaxialOptions& o);
   TriaxialRun(const TriaxialRun&) = delete;  // the boundary's notes point back here
   TriaxialRun& operator=(const TriaxialRun&) = delete;
 

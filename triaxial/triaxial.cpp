@@ -40,4 +40,10 @@ TriaxialSummary resume_triaxial(const std::filesystem::path& dir, const Triaxial
   return run.execute();
 }
 
+TriaxialSummary extend_triaxial(const std::filesystem::path& dir, const TriaxialCase& longer, const TriaxialOptions& options) {
+  if (!std::filesystem::exists(dir / checkpoint_file_name)) throw Error("no " + (dir / checkpoint_file_name).string() + " to extend");
+  TriaxialRun run(dir, longer, options);
+  return run.execute();
+}
+
 }  // namespace flexmem::triaxial

@@ -80,12 +80,29 @@ TEST_CASE("cli compare --seeds: two seeds in two processes, statistics from the 
     CHECK(e.code == 1);
     CHECK(e.output.find(message) != std::string::npos);
   }
-  // The same folder with another case is refused rather than overwritten.
-  const auto other = run_flexmem("compare " + file.string() + " --set test.final_axial_strain=0.008 --boundaries rigid,ball "
-                                 "--seeds 1-2 --no-plots -q --out " + out.string());
-  CHECK(other.code == 1);
-  CHECK(other.output.find("holds another case") != std::string::npos);
-  CHECK(std::filesystem::last_write_time(out / "seed-1" / "ball" / "checkpoint.h5") == stamp);
-  CHECK(slurp(out / "ensemble.csv") == before);
+  // The same folder with another case is refused rather than overwritten; a smaller final strain too.
+  for (const char* set : {"test.confining_stress=60e3", "test.final_axial_strain=0.004 --set 'output.snapshot_strains=[0]'"}) {
+    const auto other = run_flexmem("compare " + file.string() + " --set " + set + " --boundaries rigid,ball "
+                                   "--seeds 1-2 --no-plots -q --out " + out.string());
+    INFO(other.output);
+    CHECK(other.code == 1);
+    CHECK(other.output.find("holds another case") != std::string::npos);
+    CHECK(std::filesystem::last_write_time(out / "seed-1" / "ball" / "checkpoint.h5") == stamp);
+    CHECK(slurp(out / "ensemble.csv") == before);
+  }
+
+  // A larger final strain carries every finished run on from where it stopped: the rows so far stay as they were.
+  const std::string history_before = slurp(out / "seed-1" / "ball" / "history.csv");
+  const auto longer = run_flexmem("compare " + file.string() + " --set test.final_axial_strain=0.008 --boundaries rigid,ball "
+                                  "--seeds 1-2 --jobs 2 --threads 1 --no-plots --out " + out.string());
+  INFO(longer.output);
+  REQUIRE(longer.code == 0);
+  CHECK(longer.output.find("0 seeds finished before, 2 to run") != std::string::npos);
+  for (const char* seed : {"seed-1", "seed-2"})
+    for (const char* b : {"rigid", "ball"}) CHECK(flexmem::testing::history_value_at(out / seed / b, "axial_strain", 0.008) >= 0.0079);
+  const std::string history_after = slurp(out / "seed-1" / "ball" / "history.csv");
+  CHECK(history_after.size() > history_before.size());
+  CHECK(history_after.compare(0, history_before.size(), history_before) == 0);
+  CHECK(slurp(out / "seed-1" / "case.toml").find("final_axial_strain = 0.008") != std::string::npos);
   std::filesystem::remove_all(root);
 }

@@ -205,6 +205,63 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   CHECK_FALSE(run_triaxial(c, quiet(parts, 4000)).finished);
   CHECK_FALSE(resume_triaxial(parts, quiet(parts, a.steps - 4000 - 3000)).finished);
   check_resumed_run(parts, whole, a);
+
+  // Sheared to 0.6 % and finished, then carried on to 1 % (--reuse with the longer case): the same
+  // run as the one that went to 1 % at once, row for row and bit for bit.
+  TriaxialCase shorter = c;
+  shorter.test.final_axial_strain = 0.006;
+  shorter.output.snapshot_strains = {0.0};
+  CHECK(extends_case(shorter, c));
+  CHECK_FALSE(extends_case(c, shorter));  // a smaller final strain is another case
+  TriaxialCase other_snapshots = shorter;
+  other_snapshots.output.snapshot_strains = {0.0, 0.004};  // a snapshot the longer case does not take
+  CHECK_FALSE(extends_case(other_snapshots, c));
+  TriaxialCase other_key = c;
+  other_key.test.confining_stress *= 1.1;
+  CHECK_FALSE(extends_case(shorter, other_key));
+  const auto extended = fresh_dir("triaxial-ball-extended");
+  REQUIRE(run_triaxial(shorter, quiet(extended)).finished);
+  CHECK_THROWS_WITH(extend_triaxial(extended, other_key, quiet(extended)), Catch::Contains("does not extend the run in"));
+  const TriaxialSummary e = run_or_reuse_triaxial(c, quiet(extended));
+  REQUIRE(e.finished);
+  CHECK_FALSE(e.reused);
+  CHECK(e.steps == a.steps);
+  CHECK(slurp(extended / "history.csv") == slurp(whole / "history.csv"));
+  const TriaxialRecord rx = read_run(extended);
+  REQUIRE(rx.snapshots.size() == rec.snapshots.size());
+  CHECK(rx.snapshots.back().particle_position == rec.snapshots.back().particle_position);
+  CHECK(rx.snapshots.back().membrane_position == rec.snapshots.back().membrane_position);
+  CHECK(has_note(rx, "extended from test.final_axial_strain = 0.006 to 0.01"));
+  CHECK(run_or_reuse_triaxial(c, quiet(extended)).reused);  // now it is the longer case's run
+
+  // A file of the format before q_mid_height_Pa (one column fewer) is read, the column computed from the others.
+  const auto older = fresh_dir("triaxial-ball-older-columns");
+  std::filesystem::create_directories(older);
+  std::filesystem::copy_file(whole / "triaxial.h5", older / "triaxial.h5");
+  {
+    H5File f = H5File::open_append((older / "triaxial.h5").string());
+    const std::vector<std::uint64_t> shape = f.shape("/history/table");
+    const std::vector<double> table = f.read_doubles("/history/table");
+    std::string columns = f.read_attribute_string("/history/table", "columns");
+    REQUIRE(columns.size() > 16);
+    REQUIRE(columns.substr(columns.size() - 16) == ",q_mid_height_Pa");
+    columns.resize(columns.size() - 16);
+    std::vector<double> fewer;
+    for (std::uint64_t r = 0; r < shape[0]; ++r)
+      fewer.insert(fewer.end(), table.begin() + r * shape[1], table.begin() + (r + 1) * shape[1] - 1);
+    f.write("/history/table", fewer, {shape[0], shape[1] - 1});
+    f.write_attribute("/history/table", "columns", columns);
+    f.close();
+  }
+  const TriaxialRecord ro = read_run(older);
+  REQUIRE(ro.history.size() == rec.history.size());
+  int compared = 0;
+  for (std::size_t k = 0; k < ro.history.size(); ++k) {
+    const double x = ro.history[k].q_mid_height, y = rec.history[k].q_mid_height;
+    CHECK((x == y || (std::isnan(x) && std::isnan(y))));
+    compared += !std::isnan(y);
+  }
+  CHECK(compared >= 5);  // the shearing rows at least
 }
 
 TEST_CASE("triaxial run: ball membrane at nu = 0.49 (area term) carries the cell pressure, resume is bitwise", "[triaxial_run]") {
