@@ -35,8 +35,9 @@ void MembraneContacts::rebuild_bins(const std::vector<Eigen::Vector3d>& nodes) {
 
 // Per particle, the triangles it could touch while it and the nodes together move less than the
 // skin (Verlet idea): a triangle with a point within touch of the particle now had one within
-// touch + (particle + node displacement) when the list was built. Lists keep ascending triangle
-// order, so the contacts are summed in the same order whenever they were built.
+// touch + (particle + node displacement) when the list was built, so a triangle farther than
+// touch + skin then is left out (its true distance: a bounding sphere keeps ~2.5x more). Lists keep
+// ascending triangle order, so the contacts are summed in the same order whenever they were built.
 void MembraneContacts::update_near_lists(const dem::Particles& p, const std::vector<Eigen::Vector3d>& nodes) {
   bool rebuild = near_.size() != static_cast<std::size_t>(p.size());
   if (!rebuild) {
@@ -62,13 +63,22 @@ void MembraneContacts::update_near_lists(const dem::Particles& p, const std::vec
                                    (nodes[tri[2]] - centroid[t]).squaredNorm()}));
   }
   near_.resize(p.size());
+  near_distance_.resize(p.size());
   for (int i = 0; i < p.size(); ++i) {
     bins_->candidates(p.position[i], scratch_);
     const double reach = p.radius[i] + params_.surface_offset + params_.skin;
     near_[i].clear();
+    near_distance_[i].clear();
+    const double kept = reach * (1.0 + 1e-9);  // rounding of the distance never drops a triangle within reach
     for (int t : scratch_) {
       const double r = reach + bound[t];
-      if ((p.position[i] - centroid[t]).squaredNorm() < r * r) near_[i].push_back(t);
+      if ((p.position[i] - centroid[t]).squaredNorm() >= r * r) continue;
+      const auto& tri = triangles_[t];
+      const ClosestPoint q = closest_point_on_triangle(p.position[i], nodes[tri[0]], nodes[tri[1]], nodes[tri[2]]);
+      const double d2 = (p.position[i] - q.point).squaredNorm();
+      if (d2 >= kept * kept) continue;
+      near_[i].push_back(t);
+      near_distance_[i].push_back(std::sqrt(d2));
     }
   }
   near_particles_ = p.position;
@@ -131,12 +141,20 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
     for (int i = 0; i < n; ++i) {
       if (near_[i].empty() && history_[i].empty()) continue;
       std::vector<int>& candidates = w.candidates;
-      candidates = near_[i];
+      candidates.clear();
       const double touch = p.radius[i] + params_.surface_offset;
-      std::erase_if(candidates, [&](int t) {
+      // A triangle is now at least its distance at the list build less the particle's and the nodes'
+      // displacements since: one farther than touch then cannot be touched now.
+      const double moved = (p.position[i] - near_particles_[i]).norm() + node_drift_;
+      const double out_of_reach = touch * (1.0 + 1e-9) + moved;  // the margin covers the distances' rounding
+      const std::vector<int>& listed = near_[i];
+      const std::vector<double>& listed_distance = near_distance_[i];
+      for (std::size_t k = 0; k < listed.size(); ++k) {
+        if (listed_distance[k] >= out_of_reach) continue;
+        const int t = listed[k];
         const double r = touch + bound_[t] + grow;
-        return (p.position[i] - centroid_[t]).squaredNorm() >= r * r;
-      });
+        if ((p.position[i] - centroid_[t]).squaredNorm() < r * r) candidates.push_back(t);
+      }
       if (candidates.empty() && history_[i].empty()) continue;
       const auto contacts = sphere_triangle_contacts(p.position[i], p.radius[i], params_.surface_offset, nodes,
                                                      triangles_, topology_, candidates);

@@ -86,6 +86,7 @@ class MembraneContacts {
   Stats stats_;
   void update_near_lists(const dem::Particles& p, const std::vector<Eigen::Vector3d>& nodes);
   std::vector<std::vector<int>> near_;      // per particle: triangles it may touch (ascending)
+  std::vector<std::vector<double>> near_distance_;  // m, and each one's distance from it at the list build
   std::vector<Eigen::Vector3d> near_particles_, near_nodes_;  // positions the lists were built at
   std::vector<int> scratch_;
   std::vector<int> particle_contacts_;

@@ -1,9 +1,12 @@
 // DEM sphere against the FEM membrane in one time loop: point load on a tensioned
 // membrane vs the analytical log profile, rolling across many triangles without force
-// spikes, one force at a shared vertex, exact momentum exchange.
+// spikes, one force at a shared vertex, exact momentum exchange, and the candidate lists
+// missing no contact that a search of every triangle finds.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numeric>
+#include <random>
 
 #include "coupling/coupled_membrane_system.hpp"
 #include "tests/support/flat_meshes.hpp"
@@ -186,4 +189,49 @@ TEST_CASE("membrane contact: the coupled stable step counts every contact of a p
   CHECK(after <= 2.0 / std::sqrt(law.law.normal_stiffness / m));
   CHECK(after <= 2.0 / std::sqrt(2.0 * law.law.shear_stiffness * r * r / inertia));
   CHECK(after >= 0.25 * 2.0 / std::sqrt(2.0 * law.law.shear_stiffness * r * r / inertia));  // not needlessly small
+}
+
+TEST_CASE("membrane contact: the candidate lists miss no contact that a search of every triangle finds", "[coupling][membrane]") {
+  // A wavy membrane (faces, edges, vertices and creases in reach) whose nodes drift, 36 spheres moving
+  // over it, a thin skin so that the lists are kept over many steps and rebuilt many times.
+  auto mesh = testing::flat_lattice(16, 16, 1e-3);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& x : mesh.nodes) x.z() += 2e-4 * u(rng);
+  fem::ExplicitMembrane membrane(mesh, latex(0.0));
+  for (int v = 0; v < static_cast<int>(mesh.nodes.size()); ++v) membrane.prescribe_velocity(v, Vector3d(0.0, 0.0, 0.03 + 0.01 * u(rng)));  // and it onto them
+  coupling::MembraneContactParams law = contact_law();
+  law.surface_offset = 1.5e-4;
+  law.skin = 5e-5;
+  dem::DemConfig config;
+  config.threads = 1;
+  dem::DemSystem dem(config);
+  const int material = dem.add_material(dem::Material{});
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b) {  // 2.4 mm apart: the spheres never touch each other
+      const double r = 0.8e-3 + 0.3e-3 * u(rng);
+      const int i = dem.add_particle(Vector3d(3e-3 + 2.4e-3 * a, 2.5e-3 + 2.4e-3 * b, r + law.surface_offset + 1e-4 + 1e-4 * u(rng)), r, material);
+      dem.particles().velocity[i] = Vector3d(0.02 * u(rng), 0.02 * u(rng), -0.05 + 0.01 * u(rng));  // onto the membrane
+    }
+  coupling::MembraneContacts contacts(mesh, law, 1.1e-3);
+  coupling::CoupledMembraneSystem coupled(dem, membrane, contacts);
+  const coupling::SurfaceTopology topology = coupling::make_surface_topology(mesh);
+  std::vector<int> every(mesh.triangles.size());
+  std::iota(every.begin(), every.end(), 0);
+  int missed = 0, found = 0, features = 0;
+  for (int step = 0; step < 1500; ++step) {  // 1.5 ms: up to 0.2 mm of travel, 4 skins
+    coupled.step(1e-6);
+    const auto& p = dem.particles();
+    for (int i = 0; i < p.size(); ++i) {
+      const auto all = coupling::sphere_triangle_contacts(p.position[i], p.radius[i], law.surface_offset, membrane.positions(),
+                                                          mesh.triangles, topology, every);
+      missed += contacts.particle_contacts()[i] != static_cast<int>(all.size());
+      found += static_cast<int>(all.size());
+      for (const auto& c : all) features += c.feature != coupling::TriangleFeature::face;
+    }
+  }
+  CHECK(missed == 0);
+  CHECK(found > 3000);     // thousands of sphere-triangle contacts
+  CHECK(features > 100);   // edges and vertices among them
+  CHECK(contacts.stats().list_builds > 10);
 }

@@ -36,7 +36,7 @@ coupling::MembraneContactParams contact_params(const TriaxialCase& c) {
   p.law = triaxial_detail::linear_law(mp.contact_normal_stiffness, mp.contact_shear_stiffness, mp.contact_friction,
                                       mp.contact_damping_ratio);
   p.surface_offset = 0.5 * mp.thickness;     // m
-  p.skin = 0.25 * c.specimen.radius_min;     // m: lists rebuilt every few hundred steps at 0.05 m/s
+  p.skin = 0.05 * c.specimen.radius_min;     // m: a thin skin keeps the candidate lists short; rebuilds are cheap
   p.threads = static_cast<int>(c.run.threads);
   return p;
 }
