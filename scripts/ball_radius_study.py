@@ -70,14 +70,16 @@ def run_measures(folder, seed, boundary, strains, window):
     }
     if "membrane_axial_force_upper_N" in h:  # histories of earlier versions lack these columns
         up, low = h["membrane_axial_force_upper_N"], h["membrane_axial_force_lower_N"]
-        if boundary == "rigid" and np.all(np.isnan(up)) and frictionless_cylinder(run_dir):
-            up = low = np.zeros_like(up)  # the version that wrote NaN here: a frictionless wall pushes radially
+        if boundary == "rigid" and np.any(np.isnan(up)) and frictionless_cylinder(run_dir):
+            # rows of the version that wrote NaN here (also the first part of a run carried on by a later one):
+            # a frictionless wall pushes radially only
+            up, low = np.nan_to_num(up), np.nan_to_num(low)
         out["mean_axial_upper"] = window_mean(up)
         out["mean_axial_lower"] = window_mean(low)
+        # the history column's definition, for rows of the version that wrote only the two forces
+        q_mid = 0.5 * (h["top_force_N"] - up + h["bottom_force_N"] + low) / h["area_lab_m2"] - h["sigma3_applied_Pa"]
         if "q_mid_height_Pa" in h:
-            q_mid = h["q_mid_height_Pa"]
-        else:  # the history column's definition, for runs of the version that wrote only the two forces
-            q_mid = 0.5 * (h["top_force_N"] - up + h["bottom_force_N"] + low) / h["area_lab_m2"] - h["sigma3_applied_Pa"]
+            q_mid = np.where(np.isnan(h["q_mid_height_Pa"]), q_mid, h["q_mid_height_Pa"])
         out["mean_q_mid_height"] = window_mean(q_mid) * 1e-3
     out |= {
         "q": np.interp(strains, e, h["q_Pa"]) * 1e-3,
