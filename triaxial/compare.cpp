@@ -106,13 +106,12 @@ std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const Comp
     o.out_dir = row.run_dir;
     if (!options.quiet) std::fprintf(stderr, "compare: boundary %s -> %s\n", boundary.c_str(), row.run_dir.c_str());
     if (has_checkpoint(row.run_dir)) {
-      const TriaxialCheckpoint stored = read_triaxial_checkpoint(row.run_dir / checkpoint_file_name);
-      const TriaxialCase stored_c = parse_triaxial_case(stored.record.case_toml, (row.run_dir / checkpoint_file_name).string() + ":/record/case");
-      if (extends_case(stored_c, bc)) {  // a longer test than the stored run's: carried on from where it stopped
+      const TriaxialCase stored = stored_case(row.run_dir);
+      if (extends_case(stored, bc)) {  // a longer test than the stored run's: carried on from where it stopped
         require_finished(extend_triaxial(row.run_dir, bc, o), row.run_dir);
       } else {
-        require_same_case(stored.record.case_toml, bc, row.run_dir);  // before resuming, not after
-        if (stored.driver.stage != TriaxialStage::done) require_finished(resume_triaxial(row.run_dir, o), row.run_dir);
+        require_same_case(to_toml(stored), bc, row.run_dir);  // before resuming, not after
+        if (checkpoint_stage(row.run_dir) != TriaxialStage::done) require_finished(resume_triaxial(row.run_dir, o), row.run_dir);
       }
     } else {
       require_finished(continue_consolidated(consolidated_dir, bc, o), row.run_dir);

@@ -107,7 +107,9 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
                       "); give another --out or remove " + dir.string());
       }
       bool finished = std::filesystem::exists(file) && !extended;
-      for (const std::string& b : boundaries_of(cases[k])) finished = finished && run_finished(dir / b);
+      // Finished to this case's final strain: a run carried on by an interrupted longer call still ends earlier.
+      for (const std::string& b : boundaries_of(cases[k]))
+        finished = finished && run_finished(dir / b) && stored_case(dir / b).test.final_axial_strain == s.test.final_axial_strain;
       seeds.push_back({k, seed, dir, text, finished});
     }
   }

@@ -93,11 +93,21 @@ TEST_CASE("cli compare --seeds: two seeds in two processes, statistics from the 
 
   // A larger final strain carries every finished run on from where it stopped: the rows so far stay as they were.
   const std::string history_before = slurp(out / "seed-1" / "ball" / "history.csv");
-  const auto longer = run_flexmem("compare " + file.string() + " --set test.final_axial_strain=0.008 --boundaries rigid,ball "
-                                  "--seeds 1-2 --jobs 2 --threads 1 --no-plots --out " + out.string());
+  std::filesystem::copy(out / "seed-2" / "ball", root / "seed-2-ball-before", std::filesystem::copy_options::recursive);
+  const std::string longer_args = "compare " + file.string() + " --set test.final_axial_strain=0.008 --boundaries rigid,ball "
+                                  "--seeds 1-2 --jobs 2 --threads 1 --no-plots --out " + out.string();
+  const auto longer = run_flexmem(longer_args);
   INFO(longer.output);
   REQUIRE(longer.code == 0);
   CHECK(longer.output.find("0 seeds finished before, 2 to run") != std::string::npos);
+  // As if that call had been killed before seed 2's ball run was carried on: its case file already
+  // names the longer case, the run still ends at 0.6 %. The same call again carries it on.
+  std::filesystem::remove_all(out / "seed-2" / "ball");
+  std::filesystem::copy(root / "seed-2-ball-before", out / "seed-2" / "ball", std::filesystem::copy_options::recursive);
+  const auto again_longer = run_flexmem(longer_args);
+  INFO(again_longer.output);
+  REQUIRE(again_longer.code == 0);
+  CHECK(again_longer.output.find("1 seeds finished before, 1 to run") != std::string::npos);
   for (const char* seed : {"seed-1", "seed-2"})
     for (const char* b : {"rigid", "ball"}) CHECK(flexmem::testing::history_value_at(out / seed / b, "axial_strain", 0.008) >= 0.0079);
   const std::string history_after = slurp(out / "seed-1" / "ball" / "history.csv");
