@@ -619,6 +619,22 @@ TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::ve
   return c;
 }
 
+bool extends_case(const TriaxialCase& stored, const TriaxialCase& wanted) {
+  const double reached = stored.test.final_axial_strain;
+  if (!(wanted.test.final_axial_strain > reached)) return false;
+  auto up_to_reached = [reached](std::vector<double> strains) {  // the snapshots the stored run has taken
+    std::sort(strains.begin(), strains.end());
+    strains.erase(std::upper_bound(strains.begin(), strains.end(), reached), strains.end());
+    return strains;
+  };
+  if (up_to_reached(stored.output.snapshot_strains) != up_to_reached(wanted.output.snapshot_strains)) return false;
+  TriaxialCase a = stored, b = wanted;
+  a.test.final_axial_strain = b.test.final_axial_strain;
+  a.output.snapshot_strains = b.output.snapshot_strains;
+  a.run.threads = b.run.threads = 0;
+  return to_toml(a) == to_toml(b);
+}
+
 std::string to_toml(const TriaxialCase& c) {
   TriaxialCase scratch = c;
   std::ostringstream out;

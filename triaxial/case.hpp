@@ -191,6 +191,10 @@ void validate(const TriaxialCase& c);
 // The case as TOML, every key with its value, unit and doc line: reading it back gives the same case.
 std::string to_toml(const TriaxialCase& c);
 
+// Whether `wanted` is `stored` sheared further: the same case but for a larger test.final_axial_strain,
+// with the same output.snapshot_strains up to the stored final strain (more may follow), run.threads aside.
+bool extends_case(const TriaxialCase& stored, const TriaxialCase& wanted);
+
 // The --quick variant: same materials, a specimen of ~150 particles (geometry scaled, radii
 // kept), membrane ball radius kept, sheared to at most 3 % axial strain. See cases/README.md.
 TriaxialCase quick_variant(const TriaxialCase& c);

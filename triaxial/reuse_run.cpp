@@ -1,6 +1,5 @@
 #include "triaxial/reuse_run.hpp"
 
-#include <algorithm>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -23,22 +22,6 @@ void require_same_case(const std::string& stored_toml, const TriaxialCase& wante
               "); give another --out or remove that folder");
 }
 
-bool extends_case(const TriaxialCase& stored, const TriaxialCase& wanted) {
-  const double reached = stored.test.final_axial_strain;
-  if (!(wanted.test.final_axial_strain > reached)) return false;
-  auto up_to_reached = [reached](std::vector<double> strains) {  // the snapshots the stored run has taken
-    std::sort(strains.begin(), strains.end());
-    strains.erase(std::upper_bound(strains.begin(), strains.end(), reached), strains.end());
-    return strains;
-  };
-  if (up_to_reached(stored.output.snapshot_strains) != up_to_reached(wanted.output.snapshot_strains)) return false;
-  TriaxialCase a = stored, b = wanted;
-  a.test.final_axial_strain = b.test.final_axial_strain;
-  a.output.snapshot_strains = b.output.snapshot_strains;
-  a.run.threads = b.run.threads = 0;
-  return to_toml(a) == to_toml(b);
-}
-
 TriaxialCase stored_case(const std::filesystem::path& dir) {
   const std::filesystem::path file = dir / checkpoint_file_name;
   return parse_triaxial_case(read_triaxial_checkpoint(file).record.case_toml, file.string() + ":/record/case");
@@ -47,8 +30,9 @@ TriaxialCase stored_case(const std::filesystem::path& dir) {
 TriaxialSummary run_or_reuse_triaxial(const TriaxialCase& c, const TriaxialOptions& options) {
   const std::filesystem::path file = options.out_dir / checkpoint_file_name;
   if (!std::filesystem::exists(file)) return run_triaxial(c, options);
-  if (extends_case(stored_case(options.out_dir), c)) return extend_triaxial(options.out_dir, c, options);
   const TriaxialCheckpoint cp = read_triaxial_checkpoint(file);
+  if (extends_case(parse_triaxial_case(cp.record.case_toml, file.string() + ":/record/case"), c))
+    return extend_triaxial(options.out_dir, c, options);
   require_same_case(cp.record.case_toml, c, options.out_dir);
   if (cp.driver.stage != TriaxialStage::done) return resume_triaxial(options.out_dir, options);
   TriaxialSummary s;

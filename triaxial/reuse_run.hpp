@@ -14,16 +14,12 @@ namespace flexmem::triaxial {
 // /record/case) is the case `wanted`, run.threads aside (results do not depend on it).
 void require_same_case(const std::string& stored_toml, const TriaxialCase& wanted, const std::filesystem::path& dir);
 
-// Whether `wanted` is `stored` sheared further: the same case but for a larger test.final_axial_strain,
-// with the same output.snapshot_strains up to the stored final strain (more may follow), run.threads aside.
-bool extends_case(const TriaxialCase& stored, const TriaxialCase& wanted);
-
 // The case a run folder's checkpoint was run with.
 TriaxialCase stored_case(const std::filesystem::path& dir);
 
 // options.out_dir without a checkpoint: a fresh run. With a checkpoint of case `c`: read back if
 // finished (summary.reused, nothing runs), resumed otherwise. With one of a case that `c` extends
-// (extends_case): carried on to c's final strain. With another case's: an error.
+// (case.hpp: extends_case): carried on to c's final strain. With another case's: an error.
 TriaxialSummary run_or_reuse_triaxial(const TriaxialCase& c, const TriaxialOptions& options);
 
 }  // namespace flexmem::triaxial

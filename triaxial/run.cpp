@@ -9,7 +9,6 @@
 
 #include "io/atomic_file.hpp"
 #include "triaxial/stop_signal.hpp"
-#include "triaxial/reuse_run.hpp"
 #include "triaxial/strains.hpp"
 #include "core/error.hpp"
 

@@ -66,7 +66,7 @@ TriaxialSummary continue_consolidated(const std::filesystem::path& consolidated_
 TriaxialSummary resume_triaxial(const std::filesystem::path& dir, const TriaxialOptions& options);
 
 // The run in `dir` (finished or not) carried on to `longer`'s final axial strain; `longer` must extend the
-// stored case (reuse_run.hpp: extends_case). The history continues as if the run had gone there at once.
+// stored case (case.hpp: extends_case). The history continues as if the run had gone there at once.
 TriaxialSummary extend_triaxial(const std::filesystem::path& dir, const TriaxialCase& longer, const TriaxialOptions& options);
 
 }  // namespace flexmem::triaxial
