@@ -19,9 +19,9 @@ void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_hel
   cmd.add_option("--threads", o.threads, "OpenMP threads (overrides run.threads; 0 = automatic: the fastest count, timed while running)")->check(CLI::Range(0, 1024));
 }
 
-triaxial::TriaxialCase load_case(const CaseOptions& o) {
+triaxial::TriaxialCase load_case(const CaseOptions& o, const std::vector<std::string>& compared) {
   const std::vector<triaxial::CaseOverride> overrides = triaxial::parse_case_overrides(o.set);
-  triaxial::TriaxialCase c = triaxial::load_triaxial_case(o.case_file, overrides, o.quick);
+  triaxial::TriaxialCase c = triaxial::load_triaxial_case(o.case_file, overrides, o.quick, compared);
   if (o.threads >= 0) c.run.threads = o.threads;
   return c;
 }

@@ -21,8 +21,9 @@ struct CaseOptions {
 // `out_help`), --set, --quick, --no-plots, --quiet/-q and --threads.
 void add_case_options(CLI::App& cmd, CaseOptions& o, const std::string& case_help, const std::string& out_help);
 
-// The case file (or the built-in default) with --set, then --quick and --threads applied.
-triaxial::TriaxialCase load_case(const CaseOptions& o);
+// The case file (or the built-in default) with --set, then --quick and --threads applied; validated as
+// the template of a comparison of `compared` when that is given (triaxial::validate).
+triaxial::TriaxialCase load_case(const CaseOptions& o, const std::vector<std::string>& compared = {});
 
 // Runs scripts/plot_triaxial.py with `args` and prints `done` or why the figures are missing
 // (the run's data is complete without them).

@@ -48,7 +48,8 @@ void run_seeds(const CompareCommandOptions& o, const triaxial::TriaxialCase& c) 
 
 void run(const CompareCommandOptions& o) {
   if (o.seeds.empty() && o.jobs != CompareCommandOptions::not_given) throw Error("--jobs " + std::to_string(o.jobs) + " runs seeds in parallel: give --seeds with it");
-  const triaxial::TriaxialCase c = load_case(o);
+  triaxial::check_boundary_list(split_list(o.boundaries));
+  const triaxial::TriaxialCase c = load_case(o, split_list(o.boundaries));
   if (!o.seeds.empty()) {
     run_seeds(o, c);
     return;

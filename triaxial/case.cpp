@@ -341,7 +341,9 @@ double membrane_radius(const TriaxialCase& c) {
   return 0.5 * c.specimen.diameter + c.membrane.gap * membrane_ball_radius(c);
 }
 
-void validate(const TriaxialCase& c) {
+namespace {
+
+void validate_run(const TriaxialCase& c) {
   TriaxialCase scratch = c;  // the table hands out mutable references
   for (const Parameter& p : triaxial_parameters()) {
     const ValueRef ref = p.ref(scratch);
@@ -436,6 +438,30 @@ void validate(const TriaxialCase& c) {
   if (c.settle.min_steps > c.settle.max_steps) {
     fail(c, "settle.min_steps", "settle.min_steps = " + std::to_string(c.settle.min_steps) + " exceeds settle.max_steps = " +
                                     std::to_string(c.settle.max_steps));
+  }
+}
+
+}  // namespace
+
+TriaxialCase boundary_case(const TriaxialCase& c, const std::string& boundary) {
+  TriaxialCase b = c;
+  b.test.boundary = boundary;
+  b.membrane.bending = c.membrane.bending && boundary == "fem";  // plate bending is the FEM membrane's alone
+  return b;
+}
+
+void validate(const TriaxialCase& c, const std::vector<std::string>& compared) {
+  if (compared.empty()) {
+    validate_run(c);
+    return;
+  }
+  validate_run(boundary_case(c, c.test.boundary));  // the consolidation
+  for (const std::string& b : compared) {
+    try {
+      validate_run(boundary_case(c, b));
+    } catch (const Error& e) {
+      throw Error("the comparison's " + b + " boundary: " + e.what());
+    }
   }
 }
 
@@ -600,9 +626,9 @@ TriaxialCase parse_unchecked(const std::string& toml_text, const std::string& so
 }  // namespace
 
 TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
-                                 const std::vector<CaseOverride>& overrides) {
+                                 const std::vector<CaseOverride>& overrides, const std::vector<std::string>& compared) {
   TriaxialCase c = parse_unchecked(toml_text, source_name, overrides);
-  validate(c);
+  validate(c, compared);
   return c;
 }
 
@@ -610,12 +636,13 @@ TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::ve
   return parse_triaxial_case(read_text(path, "case file"), path.string(), overrides);
 }
 
-TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides, bool quick) {
+TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides, bool quick,
+                               const std::vector<std::string>& compared) {
   TriaxialCase c = path.empty() ? parse_unchecked("", "", overrides)
                                 : parse_unchecked(read_text(path, "case file"), path.string(), overrides);
   // --quick derives the history interval and the snapshots from the final strain: check them as it sets them.
   if (quick) c = quick_variant(c);
-  validate(c);
+  validate(c, compared);
   return c;
 }
 

@@ -175,18 +175,25 @@ TriaxialCase default_triaxial_case();
 // folder): the base file's keys are read first and the file's own keys replace them, key by key;
 // a base may have a base (a cycle is an error). Throws flexmem::Error naming the file, line (or the --set), key, value
 // and allowed range for syntax errors, unknown keys, wrong types and values out of range or
-// inconsistent.
+// inconsistent. `compared` (see validate) validates it as the template of a comparison.
 TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides = {});
 TriaxialCase parse_triaxial_case(const std::string& toml_text, const std::string& source_name,
-                                 const std::vector<CaseOverride>& overrides = {});
+                                 const std::vector<CaseOverride>& overrides = {}, const std::vector<std::string>& compared = {});
 
 // The command line's case: the file (the built-in default when path is empty) with the overrides,
 // made into the --quick variant if asked, then validated (so `--quick --set
 // test.final_axial_strain=0.002` is checked with the history interval --quick derives from it).
-TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides, bool quick);
+TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides, bool quick,
+                               const std::vector<std::string>& compared = {});
 
-// Range and consistency checks (also for cases built in code); throws flexmem::Error.
-void validate(const TriaxialCase& c);
+// Range and consistency checks (also for cases built in code); throws flexmem::Error. With
+// `compared` empty, as one run of its test.boundary; otherwise as the template of a comparison of
+// those lateral boundaries: its consolidation and each boundary's own case (boundary_case).
+void validate(const TriaxialCase& c, const std::vector<std::string>& compared = {});
+
+// The case one boundary of a comparison runs: test.boundary set, and the keys of another boundary's
+// model at their neutral value (membrane.bending only for the FEM membrane).
+TriaxialCase boundary_case(const TriaxialCase& c, const std::string& boundary);
 
 // The case as TOML, every key with its value, unit and doc line: reading it back gives the same case.
 std::string to_toml(const TriaxialCase& c);

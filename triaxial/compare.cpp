@@ -74,7 +74,7 @@ std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const Comp
 
   // 1. One consolidated specimen (reused when a previous call got that far).
   const std::filesystem::path consolidated_dir = options.out_dir / "consolidated";
-  TriaxialCase base = c;
+  TriaxialCase base = boundary_case(c, c.test.boundary);
   base.run.name = c.run.name + "-consolidated";
   if (has_checkpoint(consolidated_dir) && checkpoint_stage(consolidated_dir) == TriaxialStage::consolidated) {
     if (!options.quiet) std::fprintf(stderr, "compare: reusing the consolidated specimen in %s\n", consolidated_dir.c_str());
@@ -96,8 +96,7 @@ std::vector<BoundaryComparison> run_comparison(const TriaxialCase& c, const Comp
   // 2. Each boundary from that checkpoint.
   std::vector<BoundaryComparison> rows;
   for (const std::string& boundary : options.boundaries) {
-    TriaxialCase bc = c;
-    bc.test.boundary = boundary;
+    TriaxialCase bc = boundary_case(c, boundary);
     bc.run.name = c.run.name + "-" + boundary;
     BoundaryComparison row;
     row.boundary = boundary;

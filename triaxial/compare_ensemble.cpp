@@ -75,7 +75,7 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
     throw Error("--jobs " + std::to_string(options.jobs) + ": the number of processes at a time must be in [1, 1024]");
   if (options.executable.empty() || !std::filesystem::exists(options.executable))
     throw Error("compare --seeds: cannot find the flexmem executable '" + options.executable.string() + "' to run the seeds");
-  for (const EnsembleCase& e : cases) validate(e.c);
+  for (const EnsembleCase& e : cases) validate(e.c, boundaries_of(e));
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // One job at a time: the automatic count (0: the fastest of all cores, half of them, ..., 1);
   // several: the cores shared out among them.
@@ -101,7 +101,7 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
       // A seed run to a smaller final strain is carried on (extends_case); any other case is refused.
       bool extended = false;
       if (std::filesystem::exists(file) && slurp(file) != text) {
-        extended = extends_case(parse_triaxial_case(slurp(file), file.string()), s);
+        extended = extends_case(parse_triaxial_case(slurp(file), file.string(), {}, boundaries_of(cases[k])), s);
         if (!extended)
           throw Error(file.string() + " holds another case than the one asked for (seed " + std::to_string(seed) +
                       "); give another --out or remove " + dir.string());

@@ -25,9 +25,10 @@ TriaxialSummary continue_consolidated(const std::filesystem::path& consolidated_
     x->run.name.clear();
     x->run.threads = 0;
     x->test.boundary.clear();
+    x->membrane.bending = false;  // read by the FEM membrane alone, when it is installed after consolidation
   }
   if (to_toml(a) != to_toml(b))
-    throw Error("the case differs from the one consolidated in " + consolidated_dir.string() + " in more than run.name, run.threads and test.boundary");
+    throw Error("the case differs from the one consolidated in " + consolidated_dir.string() + " in more than run.name, run.threads, test.boundary and membrane.bending");
   TriaxialRun run(std::move(cp), c, options);
   return run.execute();
 }

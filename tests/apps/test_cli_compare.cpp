@@ -56,3 +56,14 @@ TEST_CASE("cli compare: an unknown boundary exits 1 naming it", "[apps][compare]
   CHECK(r.output.find("'shell'") != std::string::npos);
   CHECK(r.output.find("rigid, ball, fem") != std::string::npos);
 }
+
+TEST_CASE("cli compare: a key of another boundary's model exits 1 naming the boundary and the key", "[apps][compare]") {
+  // The area term belongs to the ball membrane; plate bending (FEM membrane) is handed to the FEM boundary alone.
+  const auto dir = std::filesystem::temp_directory_path() / "flexmem-cli-compare-keys";
+  std::filesystem::remove_all(dir);
+  const auto r = run_flexmem("compare --quick --boundaries ball,fem --set membrane.area_term=on --no-plots -q --out " + dir.string());
+  CHECK(r.code == 1);
+  CHECK(r.output.find("comparison's fem boundary") != std::string::npos);
+  CHECK(r.output.find("membrane.area_term") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir));
+}

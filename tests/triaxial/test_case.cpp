@@ -99,6 +99,17 @@ TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]")
   CHECK_THAT(error_of("[test]\nboundary = \"rigid\"\n[membrane]\nbending = true\n"), Catch::Contains("membrane.bending"));
   CHECK_THAT(error_of("[test]\nboundary = \"fem\"\n[membrane]\nbending = 1\n"),
              Catch::Contains("membrane.bending") && Catch::Contains("true or false"));
+  // A comparison's template: bending goes to the FEM boundary alone, every boundary's case is checked.
+  const std::vector<std::string> all{"rigid", "ball", "fem"};
+  const TriaxialCase bent = parse_triaxial_case("[membrane]\nbending = true\n", "case.toml", {}, all);
+  CHECK(bent.membrane.bending);
+  CHECK(boundary_case(bent, "fem").membrane.bending);
+  CHECK(boundary_case(bent, "fem").test.boundary == "fem");
+  CHECK_FALSE(boundary_case(bent, "ball").membrane.bending);
+  CHECK_FALSE(boundary_case(bent, "rigid").membrane.bending);
+  CHECK_THROWS_WITH(parse_triaxial_case("[membrane]\narea_term = \"on\"\n", "case.toml", {}, {"ball", "fem"}),
+                    Catch::Contains("comparison's fem boundary") && Catch::Contains("membrane.area_term"));
+  CHECK_NOTHROW(parse_triaxial_case("[membrane]\narea_term = \"on\"\n", "case.toml", {}, {"ball"}));
   CHECK(error_of("[test]\nboundary = \"rigid\"\n[membrane]\npoisson = 0.45\n").empty());
   CHECK(error_of("[test]\nboundary = \"fem\"\n[membrane]\npoisson = 0.5\n").empty());  // the FEM membrane takes nearly incompressible latex
   CHECK_THAT(error_of("[membrane]\npoisson = 0.6\n"), Catch::Contains("membrane.poisson") && Catch::Contains("(-1, 0.5]"));

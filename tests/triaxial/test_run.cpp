@@ -353,6 +353,14 @@ TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equ
   CHECK(ra.history.back().volume_divergence == rb.history.back().volume_divergence);
   CHECK(ra.snapshots.back().particle_position == rb.snapshots.back().particle_position);
 
+  // Plate bending is the FEM membrane's own key, read when it is installed: the same specimen takes it.
+  TriaxialCase bent = c;
+  bent.membrane.bending = true;
+  const auto bent_dir = fresh_dir("triaxial-branch-fem-bending");
+  CHECK_FALSE(continue_consolidated(consolidated, boundary_case(bent, "fem"), quiet(bent_dir, 50)).finished);
+  CHECK(stored_case(bent_dir).membrane.bending);
+  CHECK(stored_case(bent_dir).test.boundary == "fem");
+
   TriaxialCase changed = c;
   changed.specimen.friction = 0.5;  // not the specimen that was consolidated
   CHECK_THROWS_WITH(continue_consolidated(consolidated, changed, quiet(fresh_dir("triaxial-branch-bad"))),
