@@ -1,6 +1,7 @@
 #include "io/child_processes.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -37,7 +38,7 @@ pid_t start(const ChildCommand& c) {
 }  // namespace
 
 std::vector<int> run_child_processes(const std::vector<ChildCommand>& commands, int jobs,
-                                     const std::function<bool()>& stop,
+                                     const std::function<int()>& stop_signal,
                                      const std::function<void(std::size_t, int)>& finished) {
   if (jobs < 1) throw Error("jobs = " + std::to_string(jobs) + ": at least one process must run at a time");
   for (const ChildCommand& c : commands)
@@ -45,16 +46,30 @@ std::vector<int> run_child_processes(const std::vector<ChildCommand>& commands, 
   std::vector<int> codes(commands.size(), -1);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
+  int forwarded = 0;  // the stop signal, once it has been sent to the running commands
+  const auto stopping = [&] {
+    const int s = stop_signal ? stop_signal() : 0;
+    if (s != 0 && forwarded == 0) {
+      forwarded = s;
+      for (const auto& [pid, k] : running) kill(pid, s);
+    }
+    return s != 0;
+  };
   while (true) {
-    while (static_cast<int>(running.size()) < jobs && next < commands.size() && !(stop && stop())) {
+    while (static_cast<int>(running.size()) < jobs && next < commands.size() && !stopping()) {
       running[start(commands[next])] = next;
       ++next;
     }
     if (running.empty()) break;
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);  // polled: a signal to this process must be passed on promptly
+    if (pid == 0) {
+      stopping();
+      usleep(50000);
+      continue;
+    }
     if (pid < 0) {
-      if (errno == EINTR) continue;  // a signal (Ctrl-C reaches the children too): keep waiting for them
+      if (errno == EINTR) continue;
       throw Error(std::string("waiting for the child processes: ") + std::strerror(errno));
     }
     const auto it = running.find(pid);

@@ -149,9 +149,9 @@ std::vector<CompareEnsembleResult> run_compare_ensembles(const std::vector<Ensem
 
   std::string failures;
   {
-    StopSignalGuard guard;  // Ctrl-C reaches the seed processes too: they checkpoint, and we wait for them
+    StopSignalGuard guard;  // SIGINT/SIGTERM is passed on to the seed processes: they checkpoint, and we wait for them
     const std::vector<int> codes = io::run_child_processes(
-        commands, options.jobs, [] { return StopSignalGuard::stop_requested(); },
+        commands, options.jobs, [] { return StopSignalGuard::signal_number(); },
         [&](std::size_t k, int code) {
           if (!options.quiet)
             std::fprintf(stderr, "compare: %s %s\n", name(seeds[pending[k]]).c_str(),
