@@ -156,8 +156,9 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
         if ((p.position[i] - centroid_[t]).squaredNorm() < r * r) candidates.push_back(t);
       }
       if (candidates.empty() && history_[i].empty()) continue;
-      const auto contacts = sphere_triangle_contacts(p.position[i], p.radius[i], params_.surface_offset, nodes,
-                                                     triangles_, topology_, candidates);
+      std::vector<SphereTriangleContact>& contacts = w.contacts;
+      sphere_triangle_contacts(p.position[i], p.radius[i], params_.surface_offset, nodes, triangles_, topology_, candidates,
+                               contacts, w.contact_scratch);
       std::vector<History>& next = w.next_history;  // reused: no allocation per particle and step
       next.clear();
       for (const SphereTriangleContact& c : contacts) {

@@ -81,6 +81,8 @@ class MembraneContacts {
     std::vector<int> candidates;
     std::vector<History> next_history;
     std::vector<Reaction> reactions;
+    std::vector<SphereTriangleContact> contacts;
+    SphereTriangleScratch contact_scratch;
   };
   std::vector<Work> work_;
   Stats stats_;

@@ -71,16 +71,23 @@ std::vector<SphereTriangleContact> sphere_triangle_contacts(const Eigen::Vector3
                                                             std::span<const std::array<int, 3>> triangles,
                                                             const SurfaceTopology& topology,
                                                             std::span<const int> candidates) {
-  const double reach = radius + surface_offset;
   std::vector<SphereTriangleContact> out;
-  // Edge and vertex hits, keyed by their global nodes (vertex: {v, -1}), with how many
-  // candidate triangles reported them (a handful per sphere: a flat list, searched linearly).
-  struct Feature {
-    std::array<int, 2> key;
-    SphereTriangleContact contact;
-    int reports;
-  };
-  std::vector<Feature> features;
+  SphereTriangleScratch scratch;
+  sphere_triangle_contacts(centre, radius, surface_offset, nodes, triangles, topology, candidates, out, scratch);
+  return out;
+}
+
+void sphere_triangle_contacts(const Eigen::Vector3d& centre, double radius, double surface_offset,
+                              std::span<const Eigen::Vector3d> nodes, std::span<const std::array<int, 3>> triangles,
+                              const SurfaceTopology& topology, std::span<const int> candidates,
+                              std::vector<SphereTriangleContact>& out, SphereTriangleScratch& scratch) {
+  using Feature = SphereTriangleScratch::Feature;
+  const double reach = radius + surface_offset;
+  out.clear();
+  // Edge and vertex hits with how many candidate triangles reported them (a handful per
+  // sphere: a flat list, searched linearly).
+  std::vector<Feature>& features = scratch.features;
+  features.clear();
   for (int t : candidates) {
     const auto& tri = triangles[t];
     const ClosestPoint q = closest_point_on_triangle(centre, nodes[tri[0]], nodes[tri[1]], nodes[tri[2]]);
@@ -110,7 +117,6 @@ std::vector<SphereTriangleContact> sphere_triangle_contacts(const Eigen::Vector3
     const int sharing = f.key[1] < 0 ? topology.triangles_at_node[f.key[0]] : topology.triangles_at_edge(f.key[0], f.key[1]);
     if (f.reports == sharing) out.push_back(f.contact);
   }
-  return out;
 }
 
 std::array<Eigen::Vector3d, 3> node_reactions(const Eigen::Vector3d& barycentric,

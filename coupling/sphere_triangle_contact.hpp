@@ -56,6 +56,22 @@ std::vector<SphereTriangleContact> sphere_triangle_contacts(const Eigen::Vector3
                                                             const SurfaceTopology& topology,
                                                             std::span<const int> candidates);
 
+// Working memory of the call below, kept by the caller so that the time loop does not allocate.
+struct SphereTriangleScratch {
+  struct Feature {  // an edge or vertex hit keyed by its global nodes (vertex: {v, -1})
+    std::array<int, 2> key;
+    SphereTriangleContact contact;
+    int reports;  // how many candidate triangles found it
+  };
+  std::vector<Feature> features;
+};
+
+// The same contacts, written into `out` (cleared first).
+void sphere_triangle_contacts(const Eigen::Vector3d& centre, double radius, double surface_offset,
+                              std::span<const Eigen::Vector3d> nodes, std::span<const std::array<int, 3>> triangles,
+                              const SurfaceTopology& topology, std::span<const int> candidates,
+                              std::vector<SphereTriangleContact>& out, SphereTriangleScratch& scratch);
+
 // Forces on the triangle's nodes for force `force_on_sphere` acting on the sphere at the
 // contact: node k gets -w_k F, so the total and the moment about any point are exactly
 // opposite to those on the sphere (the contact point lies in the triangle).
