@@ -18,9 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 using triaxial::TriaxialCase;
 
-void check(const TriaxialCase& c) {
+void check(const TriaxialCase& c, const std::vector<std::string>& compared = {}) {
   try {
-    triaxial::validate(c);
+    triaxial::validate(c, compared);
   } catch (const Error& e) {
     throw py::value_error(e.what());
   }
@@ -53,7 +53,6 @@ triaxial::TriaxialSummary resume(const fs::path& dir, bool quiet, std::int64_t s
 
 std::vector<triaxial::BoundaryComparison> compare(const TriaxialCase& c, const fs::path& out,
                                                   const std::optional<std::vector<std::string>>& boundaries, bool quiet) {
-  check(c);
   triaxial::CompareOptions o;
   o.out_dir = out;
   if (boundaries) {
@@ -67,6 +66,7 @@ std::vector<triaxial::BoundaryComparison> compare(const TriaxialCase& c, const f
     }
     o.boundaries = *boundaries;
   }
+  check(c, o.boundaries);
   o.quiet = quiet;
   std::vector<triaxial::BoundaryComparison> rows;
   run_interruptible([&] { rows = triaxial::run_comparison(c, o); },

@@ -87,7 +87,7 @@ py::dict compare_ensemble(const triaxial::TriaxialCase& c, const fs::path& out, 
   o.plot = plot;
   o.quiet = quiet;
   o.executable = cli_executable();
-  as_value_error([&] { triaxial::validate(c); });
+  as_value_error([&] { triaxial::validate(c, o.boundaries); });
   triaxial::CompareEnsembleResult r;
   run_interruptible([&] { r = triaxial::run_compare_ensemble(c, o); },
                     "call flexmem.compare_ensemble with the same arguments again: finished seeds are reused");
