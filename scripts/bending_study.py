@@ -22,7 +22,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from paired_ensembles import mean_se, run_measures, seed_numbers, text  # noqa: E402
+from paired_ensembles import run_measures, seed_numbers, shear_columns, text  # noqa: E402
 
 VARIANTS = [("ball", "", "ball"), ("FEM", "", "fem"), ("FEM + bending", "-bending", "fem")]  # label, folder suffix, boundary
 
@@ -34,6 +34,14 @@ def wall_seconds(folder, seed, boundary):
             if r["boundary"] == boundary:
                 return float(r["wall_seconds"])
     return float("nan")
+
+
+def window_mean(folder, seed, boundary, column, window):
+    """Trapezoid mean of a history column (kPa) on a 0.2 % grid over the window, as paired_ensembles.py does for q."""
+    h = shear_columns(os.path.join(folder, f"seed-{seed}", boundary, "history.csv"))
+    grid = np.linspace(window[0], window[1], int(round((window[1] - window[0]) / 0.002)) + 1)
+    v = np.interp(grid, h["axial_strain"], h[column]) * 1e-3
+    return float(np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(grid)) / (window[1] - window[0]))
 
 
 def collect(root, thickness, strains, window):
@@ -49,6 +57,7 @@ def collect(root, thickness, strains, window):
             m = run_measures(folder, s, boundary, strains, window)
             if m is not None:
                 m["wall"] = wall_seconds(folder, s, boundary)
+                m["window_q_measured"] = window_mean(folder, s, boundary, "q_measured_Pa", window)
                 per_seed[s] = m
         runs[label] = per_seed
         seeds = set(per_seed) if seeds is None else seeds & set(per_seed)
@@ -79,6 +88,16 @@ def main():
         print(f"| {1e3 * float(t):g} | {len(seeds)} | " + " | ".join(text(w[k], 2) for k in labels) +
               f" | **{text(d('FEM + bending', 'FEM'), 2)}** | {text(d('ball', 'FEM'), 2)} | {text(d('ball', 'FEM + bending'), 2)} |")
 
+    print(f"\n### Mean q on the measured sigma_3 over the same window (kPa)\n")
+    print("| t (mm) | " + " | ".join(labels) + " | bending − FEM | ball − FEM |")
+    print("| --- " * (3 + len(labels)) + "|")
+    for t in thicknesses:
+        seeds, runs = data[t]
+        w = {k: [runs[k][s]["window_q_measured"] for s in seeds] for k in labels}
+        d = lambda a, b: [x - y for x, y in zip(w[a], w[b])]
+        print(f"| {1e3 * float(t):g} | " + " | ".join(text(w[k], 2) for k in labels) +
+              f" | **{text(d('FEM + bending', 'FEM'), 2)}** | {text(d('ball', 'FEM'), 2)} |")
+
     print(f"\n### At {100 * args.at:g} % axial strain, and at the start of shear\n")
     print("| t (mm) | variant | q (kPa) | eps_v, Eq. 28 (%) | barrelling (%) | peak q (kPa) | measured / applied sigma_3 at start | wall time per run (s) |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -89,6 +108,12 @@ def main():
             print(f"| {1e3 * float(t):g} | {k} | {text([x['q_Pa'][0] for x in r], 1)} | {text([x['volumetric_strain'][0] for x in r], 2)} | "
                   f"{text([x['barrelling'][0] for x in r], 2)} | {text([x['peak_q'] for x in r], 1)} | "
                   f"{text([x['start_sigma3_ratio'] for x in r], 3)} | {np.mean([x['wall'] for x in r]):.0f} |")
+        a, b = [runs["FEM"][s] for s in seeds], [runs["FEM + bending"][s] for s in seeds]
+        diff = lambda f: [f(y) - f(x) for x, y in zip(a, b)]
+        print(f"| {1e3 * float(t):g} | **bending − FEM** (paired) | {text(diff(lambda x: x['q_Pa'][0]), 1)} | "
+              f"{text(diff(lambda x: x['volumetric_strain'][0]), 2)} | {text(diff(lambda x: x['barrelling'][0]), 2)} | "
+              f"{text(diff(lambda x: x['peak_q']), 1)} | {text(diff(lambda x: x['start_sigma3_ratio']), 3)} | "
+              f"{np.mean([y['wall'] / x['wall'] for x, y in zip(a, b)]):.2f} x |")
 
     first = thicknesses[0]
     print(f"\n### Thickness effect: mean q over the window at t − at t = {1e3 * float(first):g} mm (kPa, paired by seed)\n")
