@@ -64,6 +64,20 @@ def collect(root, thickness, strains, window):
     return sorted(seeds), runs
 
 
+def window_table(title, data, thicknesses, labels, key):
+    """One row per thickness: each variant's window mean and the differences paired by seed."""
+    pairs = [("FEM + bending", "FEM", "bending − FEM"), ("ball", "FEM", "ball − FEM"), ("ball", "FEM + bending", "ball − (FEM + bending)")]
+    print(title + "\n")
+    print("| t (mm) | seeds | " + " | ".join(labels) + " | " + " | ".join(name for _, _, name in pairs) + " |")
+    print("| --- " * (2 + len(labels) + len(pairs)) + "|")
+    for t in thicknesses:
+        seeds, runs = data[t]
+        w = {k: [runs[k][s][key] for s in seeds] for k in labels}
+        cells = [text([x - y for x, y in zip(w[a], w[b])], 2) for a, b, _ in pairs]
+        cells[0] = f"**{cells[0]}**"
+        print(f"| {1e3 * float(t):g} | {len(seeds)} | " + " | ".join(text(w[k], 2) for k in labels) + " | " + " | ".join(cells) + " |")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("root")
@@ -78,25 +92,9 @@ def main():
     data = {t: collect(args.root, t, strains, window) for t in thicknesses}
     labels = [v[0] for v in VARIANTS]
 
-    print(f"### Mean q over {100 * window[0]:g}–{100 * window[1]:g} % (kPa)\n")
-    print("| t (mm) | seeds | " + " | ".join(labels) + " | bending − FEM | ball − FEM | ball − (FEM + bending) |")
-    print("| --- " * (5 + len(labels)) + "|")
-    for t in thicknesses:
-        seeds, runs = data[t]
-        w = {k: [runs[k][s]["window_q"] for s in seeds] for k in labels}
-        d = lambda a, b: [x - y for x, y in zip(w[a], w[b])]
-        print(f"| {1e3 * float(t):g} | {len(seeds)} | " + " | ".join(text(w[k], 2) for k in labels) +
-              f" | **{text(d('FEM + bending', 'FEM'), 2)}** | {text(d('ball', 'FEM'), 2)} | {text(d('ball', 'FEM + bending'), 2)} |")
-
-    print(f"\n### Mean q on the measured sigma_3 over the same window (kPa)\n")
-    print("| t (mm) | " + " | ".join(labels) + " | bending − FEM | ball − FEM |")
-    print("| --- " * (3 + len(labels)) + "|")
-    for t in thicknesses:
-        seeds, runs = data[t]
-        w = {k: [runs[k][s]["window_q_measured"] for s in seeds] for k in labels}
-        d = lambda a, b: [x - y for x, y in zip(w[a], w[b])]
-        print(f"| {1e3 * float(t):g} | " + " | ".join(text(w[k], 2) for k in labels) +
-              f" | **{text(d('FEM + bending', 'FEM'), 2)}** | {text(d('ball', 'FEM'), 2)} |")
+    window_table(f"### Mean q over {100 * window[0]:g}–{100 * window[1]:g} % (kPa)", data, thicknesses, labels, "window_q")
+    window_table("\n### Mean q on the measured sigma_3 over the same window (kPa)", data, thicknesses, labels,
+                 "window_q_measured")
 
     print(f"\n### At {100 * args.at:g} % axial strain, and at the start of shear\n")
     print("| t (mm) | variant | q (kPa) | eps_v, Eq. 28 (%) | barrelling (%) | peak q (kPa) | measured / applied sigma_3 at start | wall time per run (s) |")
