@@ -75,7 +75,7 @@ def window_table(title, data, thicknesses, labels, key):
         w = {k: [runs[k][s][key] for s in seeds] for k in labels}
         cells = [text([x - y for x, y in zip(w[a], w[b])], 2) for a, b, _ in pairs]
         cells[0] = f"**{cells[0]}**"
-        print(f"| {1e3 * float(t):g} | {len(seeds)} | " + " | ".join(text(w[k], 2) for k in labels) + " | " + " | ".join(cells) + " |")
+        print(f"| {1e3 * float(t):.1f} | {len(seeds)} | " + " | ".join(text(w[k], 2) for k in labels) + " | " + " | ".join(cells) + " |")
 
 
 def main():
@@ -103,18 +103,18 @@ def main():
         seeds, runs = data[t]
         for k in labels:
             r = [runs[k][s] for s in seeds]
-            print(f"| {1e3 * float(t):g} | {k} | {text([x['q_Pa'][0] for x in r], 1)} | {text([x['volumetric_strain'][0] for x in r], 2)} | "
+            print(f"| {1e3 * float(t):.1f} | {k} | {text([x['q_Pa'][0] for x in r], 1)} | {text([x['volumetric_strain'][0] for x in r], 2)} | "
                   f"{text([x['barrelling'][0] for x in r], 2)} | {text([x['peak_q'] for x in r], 1)} | "
                   f"{text([x['start_sigma3_ratio'] for x in r], 3)} | {np.mean([x['wall'] for x in r]):.0f} |")
         a, b = [runs["FEM"][s] for s in seeds], [runs["FEM + bending"][s] for s in seeds]
         diff = lambda f: [f(y) - f(x) for x, y in zip(a, b)]
-        print(f"| {1e3 * float(t):g} | **bending − FEM** (paired) | {text(diff(lambda x: x['q_Pa'][0]), 1)} | "
+        print(f"| {1e3 * float(t):.1f} | **bending − FEM** (paired) | {text(diff(lambda x: x['q_Pa'][0]), 1)} | "
               f"{text(diff(lambda x: x['volumetric_strain'][0]), 2)} | {text(diff(lambda x: x['barrelling'][0]), 2)} | "
               f"{text(diff(lambda x: x['peak_q']), 1)} | {text(diff(lambda x: x['start_sigma3_ratio']), 3)} | "
               f"{np.mean([y['wall'] / x['wall'] for x, y in zip(a, b)]):.2f} x |")
 
     first = thicknesses[0]
-    print(f"\n### Thickness effect: mean q over the window at t − at t = {1e3 * float(first):g} mm (kPa, paired by seed)\n")
+    print(f"\n### Thickness effect: mean q over the window at t − at t = {1e3 * float(first):.1f} mm (kPa, paired by seed)\n")
     print("| t (mm) | " + " | ".join(labels) + " |")
     print("| --- " * (1 + len(labels)) + "|")
     for t in thicknesses[1:]:
@@ -122,7 +122,7 @@ def main():
         s1, r1 = data[t]
         seeds = sorted(set(s0) & set(s1))
         cells = [text([r1[k][s]["window_q"] - r0[k][s]["window_q"] for s in seeds], 2) for k in labels]
-        print(f"| {1e3 * float(t):g} | " + " | ".join(cells) + " |")
+        print(f"| {1e3 * float(t):.1f} | " + " | ".join(cells) + " |")
 
     if args.figure:
         draw(args.root, thicknesses, data, args.figure)
@@ -152,7 +152,7 @@ def draw(root, thicknesses, data, path):
             se = c.std(axis=0, ddof=1) / np.sqrt(len(c))
             ax.plot(100 * grid, m, color=colour, label=label)
             ax.fill_between(100 * grid, m - se, m + se, color=colour, alpha=0.25, linewidth=0)
-        ax.set_title(f"t = {1e3 * float(t):g} mm ({len(seeds)} seeds)")
+        ax.set_title(f"t = {1e3 * float(t):.1f} mm ({len(seeds)} seeds)")
         ax.set_xlabel("axial strain (%)")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("q (kPa), mean ± 1 SE")
