@@ -35,6 +35,8 @@ pid_t start(const ChildCommand& c) {
   return pid;
 }
 
+constexpr useconds_t poll_interval_us = 50000;  // us: how soon a stop signal reaches the children (50 ms)
+
 }  // namespace
 
 std::vector<int> run_child_processes(const std::vector<ChildCommand>& commands, int jobs,
@@ -65,7 +67,7 @@ std::vector<int> run_child_processes(const std::vector<ChildCommand>& commands, 
     const pid_t pid = waitpid(-1, &status, WNOHANG);  // polled: a signal to this process must be passed on promptly
     if (pid == 0) {
       stopping();
-      usleep(50000);
+      usleep(poll_interval_us);
       continue;
     }
     if (pid < 0) {

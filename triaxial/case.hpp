@@ -192,7 +192,8 @@ TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::ve
 void validate(const TriaxialCase& c, const std::vector<std::string>& compared = {});
 
 // The case one boundary of a comparison runs: test.boundary set, and the keys of another boundary's
-// model at their neutral value (membrane.bending only for the FEM membrane).
+// model at their neutral value (membrane.bending only for the FEM membrane); boundary "" sets every
+// such key to its neutral value (what the consolidation, before any boundary, is compared on).
 TriaxialCase boundary_case(const TriaxialCase& c, const std::string& boundary);
 
 // The case as TOML, every key with its value, unit and doc line: reading it back gives the same case.

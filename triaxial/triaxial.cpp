@@ -20,15 +20,14 @@ TriaxialSummary continue_consolidated(const std::filesystem::path& consolidated_
   TriaxialCheckpoint cp = read_triaxial_checkpoint(file);
   const TriaxialCase consolidated = parse_triaxial_case(cp.record.case_toml, file.string() + ":/record/case");
   // Everything up to the end of consolidation must be the same case, or the specimen is not the one asked for.
-  TriaxialCase a = consolidated, b = c;
+  // No boundary: the keys of one boundary's model (read when it is installed, after consolidation) drop out.
+  TriaxialCase a = boundary_case(consolidated, ""), b = boundary_case(c, "");
   for (TriaxialCase* x : {&a, &b}) {
     x->run.name.clear();
     x->run.threads = 0;
-    x->test.boundary.clear();
-    x->membrane.bending = false;  // read by the FEM membrane alone, when it is installed after consolidation
   }
   if (to_toml(a) != to_toml(b))
-    throw Error("the case differs from the one consolidated in " + consolidated_dir.string() + " in more than run.name, run.threads, test.boundary and membrane.bending");
+    throw Error("the case differs from the one consolidated in " + consolidated_dir.string() + " in more than run.name, run.threads, test.boundary and its model's keys (membrane.bending)");
   TriaxialRun run(std::move(cp), c, options);
   return run.execute();
 }
