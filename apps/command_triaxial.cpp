@@ -48,6 +48,7 @@ void run(const TriaxialCommandOptions& o) {
   options.quiet = o.quiet;
   options.stop_after_steps = o.stop_after_steps;
   if (!o.resume.empty()) {
+    options.threads = o.threads;
     if (!o.case_file.empty() || o.quick || !o.set.empty())
       throw Error("--resume continues a run as it was started: give no CASE.toml, --set or --quick with it");
     const auto summary = triaxial::resume_triaxial(o.resume, options);

@@ -121,6 +121,8 @@ class DemSystem {
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   int threads() const;
+  // OpenMP threads from now on (0 = omp_get_max_threads()); results do not depend on it.
+  void set_threads(int threads);
 
   // ---- time stepping
   // Critical time step estimate (time_step.hpp) over bonds and all pairs and wall

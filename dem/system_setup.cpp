@@ -35,6 +35,11 @@ DemSystem::DemSystem(const DemConfig& c) : config_(c) {
 
 DemSystem::DemSystem(const DemState& s) : DemSystem(s.config) { put_state(s); }
 
+void DemSystem::set_threads(int threads) {
+  if (threads < 0) reject("DemConfig", "threads", threads, "", ">= 0 (0: OpenMP default)");
+  config_.threads = threads;
+}
+
 int DemSystem::threads() const {
   return config_.threads > 0 ? config_.threads : std::max(1, omp_get_max_threads());
 }

@@ -30,6 +30,7 @@ TriaxialRun::TriaxialRun(const std::filesystem::path& dir, const TriaxialOptions
   options_.out_dir = dir;
   TriaxialCheckpoint cp = read_triaxial_checkpoint(dir / checkpoint_file_name);
   case_ = parse_triaxial_case(cp.record.case_toml, (dir / "checkpoint.h5:/record/case").string());
+  if (options_.threads >= 0) case_.run.threads = options_.threads;
   restore(std::move(cp));
   note("resumed at step " + std::to_string(sys_->step_count()) + " (stage " + stage_name(st_.stage) + ")");
 }
@@ -77,6 +78,7 @@ TriaxialSummary TriaxialRun::execute() {
   StopSignalGuard guard;
   const OmpThreadsRestore omp_threads;
   threads_ = ThreadCountTuner(static_cast<int>(case_.run.threads), omp_threads.threads, options_.thread_trials);
+  sys_->set_threads(static_cast<int>(case_.run.threads));  // this run's count, not the one its checkpoint was written with
   csv_ = std::make_unique<HistoryCsv>(options_.out_dir / "history.csv", record_.history);
   start_time_ = last_checkpoint_ = last_progress_ = Clock::now();
   wall_before_ = st_.wall_seconds;

@@ -36,6 +36,8 @@ struct TriaxialOptions {
   bool stop_when_consolidated = false;
   // With run.threads = 0: how the thread count is tried (triaxial/thread_count.hpp).
   ThreadTrialSettings thread_trials;
+  // >= 0: the thread count of a resumed run (run.threads as recorded otherwise).
+  int threads = -1;
 };
 
 struct TriaxialSummary {

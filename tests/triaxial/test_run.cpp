@@ -429,6 +429,24 @@ TEST_CASE("triaxial run: the run's wall time sums its segments and is kept with 
   CHECK(r.run_wall_seconds == total);
 }
 
+TEST_CASE("triaxial run: a resumed or extended run steps at its own thread count, not its checkpoint's", "[triaxial_run]") {
+  TriaxialCase c = tiny_case("rigid");
+  c.run.threads = 1;
+  const auto dir = fresh_dir("triaxial-resume-threads");
+  REQUIRE_FALSE(run_triaxial(c, quiet(dir, 3000)).finished);
+  REQUIRE(read_triaxial_checkpoint(dir / checkpoint_file_name).dem.config.threads == 1);
+  TriaxialOptions o = quiet(dir);
+  o.threads = 2;  // --resume DIR --threads 2
+  REQUIRE(resume_triaxial(dir, o).finished);
+  CHECK(read_triaxial_checkpoint(dir / checkpoint_file_name).dem.config.threads == 2);
+  // Carried to a larger strain with the automatic count (--reuse --threads 0).
+  TriaxialCase longer = c;
+  longer.test.final_axial_strain += 0.002;
+  longer.run.threads = 0;
+  REQUIRE(run_or_reuse_triaxial(longer, quiet(dir)).finished);
+  CHECK(read_triaxial_checkpoint(dir / checkpoint_file_name).dem.config.threads == 0);
+}
+
 TEST_CASE("triaxial run: bad input stops with the cause", "[triaxial_run]") {
   TriaxialCase c = tiny_case("rigid");
   c.consolidation.max_steps = 300;  // far too few to reach sigma_3
