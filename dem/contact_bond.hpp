@@ -69,6 +69,8 @@ struct BondBatch {
   static constexpr int capacity = 64;
   int size = 0;
   int bond[capacity];
+  int i[capacity], j[capacity];        // the bond's particles (filled by the caller, not read by bond_batch)
+  double ri[capacity], rj[capacity];   // m, their radii (likewise)
   double dx[capacity], dy[capacity], dz[capacity], dvx[capacity], dvy[capacity], dvz[capacity];
   double spx[capacity], spy[capacity], spz[capacity];
   double rest[capacity], kn[capacity], ks[capacity], cn[capacity], cs[capacity];

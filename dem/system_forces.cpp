@@ -358,6 +358,11 @@ void DemSystem::bond_forces(double dt, bool update) {
   const bool track = config_.track_energy;
   const int nt = nbnd > 4096 ? working_threads() : 1;
   const int chunks = (nbnd + BondBatch::capacity - 1) / BondBatch::capacity;
+  // Unbreakable bonds (every strength infinite, as the membrane's) skip the strength checks.
+  const bool breakable = std::any_of(bond_params_.begin(), bond_params_.end(), [](const BondParams& bp) {
+    return bp.normal_strength < std::numeric_limits<double>::infinity() ||
+           bp.shear_strength < std::numeric_limits<double>::infinity();
+  });
   auto evaluate_chunk = [&](int q, BondBatch& batch) {
     const int k_end = std::min(nbnd, (q + 1) * BondBatch::capacity);
     batch.size = 0;
@@ -374,6 +379,10 @@ void DemSystem::bond_forces(double dt, bool update) {
       const double ri = p_.radius[b.i], rj = p_.radius[b.j];
       const int m = batch.size++;
       batch.bond[m] = k;
+      batch.i[m] = b.i;
+      batch.j[m] = b.j;
+      batch.ri[m] = ri;
+      batch.rj[m] = rj;
       batch.dx[m] = xi[0] - xj[0];
       batch.dy[m] = xi[1] - xj[1];
       batch.dz[m] = xi[2] - xj[2];
@@ -398,6 +407,7 @@ void DemSystem::bond_forces(double dt, bool update) {
   auto finish_lane = [&](const BondBatch& batch, int m) {
     Bond& b = bonds_[batch.bond[m]];
     if (update) b.shear = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
+    if (!breakable) return false;
     const BondParams& bp = bond_params_[b.params];
     bool breaks = batch.tension[m] > bp.normal_strength;
     if (bp.shear_strength < std::numeric_limits<double>::infinity()) {
@@ -423,12 +433,11 @@ void DemSystem::bond_forces(double dt, bool update) {
           continue;
         }
         if (track && update) acc_.dissipated_viscous += batch.dissipated[m];
-        const Bond& b = bonds_[k];
-        double* fi = p_.force[b.i].data();
-        double* fj = p_.force[b.j].data();
-        double* ti = p_.torque[b.i].data();
-        double* tj = p_.torque[b.j].data();
-        const double ri = p_.radius[b.i], rj = p_.radius[b.j];
+        double* fi = p_.force[batch.i[m]].data();
+        double* fj = p_.force[batch.j[m]].data();
+        double* ti = p_.torque[batch.i[m]].data();
+        double* tj = p_.torque[batch.j[m]].data();
+        const double ri = batch.ri[m], rj = batch.rj[m];
         const double f[3] = {batch.fx[m], batch.fy[m], batch.fz[m]};
         const double a[3] = {batch.ax[m], batch.ay[m], batch.az[m]};
         for (int d = 0; d < 3; ++d) {
