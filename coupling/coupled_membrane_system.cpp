@@ -20,6 +20,10 @@ CoupledMembraneSystem::CoupledMembraneSystem(dem::DemSystem& dem, fem::ExplicitM
     contacts_.apply(p, membrane_, after_drift ? dt_ : 0.0);
     contact_reactions_ = membrane_.external_force();
     if (loads_) loads_(membrane_);
+  });
+  // Registered second with the same order: called right after the contacts (their reactions are
+  // the nodes' external forces); its own name shows the elements' share of the step time.
+  element_registration_ = dem_.add_force_contributor("membrane elements", [this](dem::Particles&, double) {
     strain_energy_ = membrane_.compute_forces();
   });
 }

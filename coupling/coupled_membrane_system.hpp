@@ -59,7 +59,8 @@ class CoupledMembraneSystem {
   std::vector<Eigen::Vector3d> contact_reactions_;
   std::int64_t steps_before_ = 0;
   bool started_ = false;
-  dem::ForceRegistration registration_;  // last: removed before the state it captures
+  dem::ForceRegistration registration_;  // last two: removed before the state they capture
+  dem::ForceRegistration element_registration_;
 };
 
 // Stable step of a spring of stiffness k between the lightest particle and the lightest

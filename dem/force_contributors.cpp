@@ -1,6 +1,7 @@
 #include "dem/force_contributors.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 #include "core/error.hpp"
 
@@ -50,7 +51,7 @@ ForceRegistration ForceContributors::add(std::string name, ForceContributor cont
   return ForceRegistration(weak_from_this(), id);
 }
 
-void ForceContributors::call(Particles& p, double time) {
+void ForceContributors::call(Particles& p, double time, bool timed) {
   struct Done {  // also when a contributor throws: leave the call and drop removed entries
     ForceContributors& r;
     ~Done() {
@@ -61,8 +62,24 @@ void ForceContributors::call(Particles& p, double time) {
     }
   } done{*this};
   calling_ = true;
-  for (std::size_t k = 0; k < entries_.size(); ++k)
-    if (!entries_[k].removed) entries_[k].contributor(p, time);
+  using Clock = std::chrono::steady_clock;
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    if (entries_[k].removed) continue;
+    const Clock::time_point start = timed ? Clock::now() : Clock::time_point{};
+    entries_[k].contributor(p, time);
+    if (timed) entries_[k].seconds += std::chrono::duration<double>(Clock::now() - start).count();
+  }
+}
+
+std::vector<std::pair<std::string, double>> ForceContributors::timing() const {
+  std::vector<std::pair<std::string, double>> out;
+  for (const Entry& e : entries_)
+    if (!e.removed) out.emplace_back(e.name, e.seconds);
+  return out;
+}
+
+void ForceContributors::reset_timing() {
+  for (Entry& e : entries_) e.seconds = 0.0;
 }
 
 void ForceContributors::add_stiffness(const Particles& p, std::vector<double>& stiffness) const {

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem/particles.hpp"
@@ -55,8 +56,11 @@ class ForceContributors : public std::enable_shared_from_this<ForceContributors>
   // `stiffness` may be empty (the contributor adds nothing to the time-step estimate).
   [[nodiscard]] ForceRegistration add(std::string name, ForceContributor contributor, int order,
                                       ContributorStiffness stiffness = {});
-  // Calls every contributor in order; one removed meanwhile is skipped.
-  void call(Particles& p, double time);
+  // Calls every contributor in order; one removed meanwhile is skipped. With `timed`, each call's
+  // wall time is added to that contributor's share (timing()).
+  void call(Particles& p, double time, bool timed = false);
+  std::vector<std::pair<std::string, double>> timing() const;  // s per contributor since reset_timing(), in call order
+  void reset_timing();
   // Adds every registered contributor's stiffness (ContributorStiffness) to `stiffness`.
   void add_stiffness(const Particles& p, std::vector<double>& stiffness) const;
   bool any_stiffness() const;
@@ -72,6 +76,7 @@ class ForceContributors : public std::enable_shared_from_this<ForceContributors>
     ForceContributor contributor;
     ContributorStiffness stiffness;  // may be empty
     bool removed = false;  // removed during call(): skipped, erased when the call ends
+    double seconds = 0.0;  // wall time of the timed calls
   };
   bool contains(std::uint64_t id) const;
   void remove(std::uint64_t id) noexcept;

@@ -42,6 +42,7 @@
 #include "dem/material.hpp"
 #include "dem/neighbour_grid.hpp"
 #include "dem/particles.hpp"
+#include "dem/step_timing.hpp"
 #include "dem/time_step.hpp"
 #include "dem/walls.hpp"
 
@@ -131,6 +132,9 @@ class DemSystem {
   double critical_time_step();
   void step(double dt);
   void run(std::int64_t steps, double dt);
+  // Where the steps' wall time went since the last reset (step_timing.hpp; results do not depend on it).
+  StepTiming step_timing() const;
+  void reset_step_timing();
   // Evaluate F, T at the current state without advancing or updating shear history.
   void compute_forces();
 
@@ -167,7 +171,8 @@ class DemSystem {
   double estimate_critical_time_step() const;
   void check_time_step(double dt) const;
   const LinearContactParams& contact_params(int a, int b) const;
-  template <bool Track> void evaluate(double dt, bool update, bool zeroed, bool fuse_kick);
+  // `clock` (inside step) times the phases into timing_.
+  template <bool Track> void evaluate(double dt, bool update, bool zeroed, bool fuse_kick, PhaseClock* clock = nullptr);
   struct Ghost {  // a pair force on a particle owned by another thread
     int j;
     double f[3], a[3];
@@ -226,6 +231,7 @@ class DemSystem {
   bool list_valid_ = false;
   int builds_ = 0;
   double dt_critical_ = 0.0;
+  StepTiming timing_;  // contributors' share kept by contributors_
 
   // Pairs with a lattice body (system_lattice.cpp). Row j holds the pair's higher id, its
   // partners the lower ids ascending: a membrane ball's row lists the spheres it may touch.

@@ -204,7 +204,7 @@ template <bool Track>
 
 
 template <bool Track>
-void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
+void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick, PhaseClock* clock) {
   const int n = p_.size();
   const int nb = block_count(n);
   const int nt = working_threads();
@@ -259,9 +259,11 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
         if (g.j >= lo && g.j < hi) add(g);
     for (const Ghost& g : late_[t]) add(g);
   }
+  if (clock) clock->lap(timing_.pairs);
   // The lattice pairs after the bulk ones, before the walls: with the lattice bodies last in id
   // order (the membrane balls), every body sums its pairs in ascending (i, j) order, as one list would.
   if (lattice_.rows.pairs() > 0) lattice_contacts<Track>(dt, update);
+  if (clock) clock->lap(timing_.lattice_pairs);
 #pragma omp parallel num_threads(nt) if (nt > 1)
   {
     const int t = nt > 1 ? omp_get_thread_num() : 0;
@@ -275,8 +277,14 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
       }
     }
   }
+  if (clock) clock->lap(timing_.walls_and_loads);
   if (!bonds_.empty()) bond_forces(dt, update);
-  if (has_contributors()) contributors_->call(p_, time_);
+  if (clock) clock->lap(timing_.bonds);
+  if (has_contributors()) {
+    contributors_->call(p_, time_, clock != nullptr);  // each contributor timed there
+    double untimed = 0.0;
+    if (clock) clock->lap(untimed);
+  }
   // Wall loads: block partial sums in block order.
   for (int k = 0; k < W; ++k) {
     WallLoad L;
@@ -298,6 +306,7 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick) {
       cylinder_loads_[k - P] = L;
     }
   }
+  if (clock) clock->lap(timing_.walls_and_loads);
 }
 
 // Particles owned by one thread that are partners of rows owned by an earlier thread (they
@@ -527,7 +536,7 @@ void DemSystem::compute_forces() {
 }
 
 // Used by compute_forces here and by step (system_step.cpp).
-template void DemSystem::evaluate<true>(double, bool, bool, bool);
-template void DemSystem::evaluate<false>(double, bool, bool, bool);
+template void DemSystem::evaluate<true>(double, bool, bool, bool, PhaseClock*);
+template void DemSystem::evaluate<false>(double, bool, bool, bool, PhaseClock*);
 
 }  // namespace flexmem::dem

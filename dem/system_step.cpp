@@ -74,7 +74,9 @@ void DemSystem::first_half(int b, double dt, bool zero, double& dmax, int& bad) 
 
 void DemSystem::step(double dt) {
   if (!std::isfinite(dt) || !(dt > 0.0)) reject("step", "dt", dt, "s", "finite and > 0");
-  if (!forces_current_ || !list_valid_) compute_forces();
+  PhaseClock clock;
+  if (!forces_current_ || !list_valid_) compute_forces();  // after a change from outside (radii, walls, state)
+  clock.lap(timing_.neighbour_lists);
   check_time_step(dt);
   const int n = p_.size();
   const int nb = block_count(n);
@@ -104,6 +106,7 @@ void DemSystem::step(double dt) {
       << "); reduce dt or check stiffness/mass";
     throw Error(m.str());
   }
+  clock.lap(timing_.kick_drift);
   for (PlaneWall& w : planes_) w.point += dt * w.velocity;
   for (CylinderWall& w : cylinders_) w.radius += dt * w.radial_velocity;
   time_ += dt;
@@ -119,11 +122,12 @@ void DemSystem::step(double dt) {
     build_list_from(p_.position);
     check_time_step(dt);
   }
+  clock.lap(timing_.neighbour_lists);
   const bool fuse = bonds_.empty() && !has_contributors();
   if (track)
-    evaluate<true>(dt, true, zeroed, fuse);
+    evaluate<true>(dt, true, zeroed, fuse, &clock);
   else
-    evaluate<false>(dt, true, zeroed, fuse);
+    evaluate<false>(dt, true, zeroed, fuse, &clock);
   if (!fuse) {
 #pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (int b = 0; b < nb; ++b) {
@@ -136,6 +140,8 @@ void DemSystem::step(double dt) {
       }
     }
   }
+  clock.lap(timing_.second_kick);
+  ++timing_.steps;
   // sums_ now holds this evaluation's block sums (pass A's were accumulated above).
   if (track) {
     for (Sums& s : sums_) s.gravity = s.external = 0.0;
@@ -155,6 +161,17 @@ void DemSystem::step(double dt) {
     const double area = 2.0 * std::numbers::pi * w.radius * w.height;
     w.radial_velocity = -servo_speed(w.servo, cylinder_loads_[k], area, dt);
   }
+}
+
+StepTiming DemSystem::step_timing() const {
+  StepTiming t = timing_;
+  if (contributors_) t.contributors = contributors_->timing();
+  return t;
+}
+
+void DemSystem::reset_step_timing() {
+  timing_ = StepTiming{};
+  if (contributors_) contributors_->reset_timing();
 }
 
 void DemSystem::run(std::int64_t steps, double dt) {

@@ -85,6 +85,8 @@ TriaxialSummary TriaxialRun::execute() {
   progress_step_ = origin_step_ = sys_->step_count();
   stage_builds_ = guarded_builds_ = sys_->neighbour_builds();
   stage_clock_ = Clock::now();
+  stage_step_seconds_ = 0.0;
+  sys_->reset_step_timing();
   progress_strain_ = 0.0;
   // A run killed before its first stage ends can still be resumed.
   if (!std::filesystem::exists(options_.out_dir / checkpoint_file_name)) checkpoint();
@@ -141,11 +143,15 @@ BoundaryContext TriaxialRun::boundary_context() {
 void TriaxialRun::start_stage(TriaxialStage s) {
   const std::int64_t steps = sys_->step_count() - st_.stage_start;
   if (steps > 0) {
+    const std::string shares = dem::describe_step_timing(sys_->step_timing(), stage_step_seconds_);
     note(std::string("stage ") + stage_name(st_.stage) + ": " + std::to_string(steps) + " steps, " +
          std::to_string(sys_->neighbour_builds() - stage_builds_) + " neighbour-list builds, " +
          fmt("%.1f", seconds_since(stage_clock_)) + " s wall" +
-         (threads_.automatic() ? " (" + threads_.take_usage() + ")" : std::string()));
+         (threads_.automatic() ? " (" + threads_.take_usage() + ")" : std::string()) +
+         (shares.empty() ? std::string() : "; step time: " + shares));
   }
+  stage_step_seconds_ = 0.0;
+  sys_->reset_step_timing();
   threads_.restart();
   st_.stage = s;
   st_.stage_start = sys_->step_count();

@@ -129,6 +129,7 @@ class TriaxialRun {
   double wall_before_ = 0.0;  // s, the run's wall time before this process's segment (st_.wall_seconds when it began)
   int stage_builds_ = 0;
   int guarded_builds_ = -1;  // neighbour-list builds when the time step was last guarded
+  double stage_step_seconds_ = 0.0;  // wall time of this stage's steps in this process (the stage note's step-time shares)
   ThreadCountTuner threads_{1, 1};  // set up by execute (run.threads = 0: chosen while running)
   bool voronoi_noted_ = false;  // a failed Voronoi tessellation is noted once per process
   std::int64_t progress_step_ = 0, origin_step_ = -1, polls_ = 0;

@@ -23,7 +23,9 @@ void TriaxialRun::advance() {
   if (threads_.automatic() && threads_.threads() != omp_get_max_threads()) omp_set_num_threads(threads_.threads());
   const Clock::time_point start = Clock::now();
   boundary_->step(st_.dt);
-  threads_.record(seconds_since(start));
+  const double seconds = seconds_since(start);
+  threads_.record(seconds);
+  stage_step_seconds_ += seconds;
   if (sys_->neighbour_builds() != guarded_builds_) guard_time_step();
 }
 
