@@ -35,8 +35,17 @@ TriaxialRun::TriaxialRun(const std::filesystem::path& dir, const TriaxialOptions
   note("resumed at step " + std::to_string(sys_->step_count()) + " (stage " + stage_name(st_.stage) + ")");
 }
 
+namespace {
+// The options with the thread count of `c`: the boundary is rebuilt with it when the run is restored.
+TriaxialOptions with_threads_of(TriaxialOptions o, const TriaxialCase& c) {
+  o.threads = static_cast<int>(c.run.threads);
+  return o;
+}
+}  // namespace
+
 // The run in `dir` carried on to a larger final strain: back into the shear stage if it had finished.
-TriaxialRun::TriaxialRun(const std::filesystem::path& dir, const TriaxialCase& longer, const TriaxialOptions& o) : TriaxialRun(dir, o) {
+TriaxialRun::TriaxialRun(const std::filesystem::path& dir, const TriaxialCase& longer, const TriaxialOptions& o)
+    : TriaxialRun(dir, with_threads_of(o, longer)) {
   if (!extends_case(case_, longer))
     throw Error("the case asked for does not extend the run in " + dir.string() +
                 " (only a larger test.final_axial_strain, and snapshots beyond the strain reached, may differ)");
