@@ -12,6 +12,8 @@
 #   STRAIN_FULL=0.16        strain of the projection (the paper's 16 %)
 #   BOUNDARIES="ball fem rigid"   THREADS="1 2"   REPEATS=1
 #   FLEXMEM=path/to/flexmem (default build-bench/apps/flexmem of this tree, built if missing)
+#   NEW_SET="key=value ..."  case keys set on this tree's runs only (--set each), e.g.
+#     NEW_SET="run.dashpots=implicit run.timestep_fraction=0.65"; OLD_SET likewise for BASE's runs
 #   WORK_DIR=scratch folder (default: a new temporary one); the older commit's worktree and
 #     build live in WORK_DIR/base and are reused when WORK_DIR is given again.
 set -u
@@ -24,13 +26,15 @@ STRAIN_FULL=${STRAIN_FULL:-0.16}
 BOUNDARIES=${BOUNDARIES:-"ball fem rigid"}
 THREADS=${THREADS:-"1 2"}
 REPEATS=${REPEATS:-1}
+NEW_SET=${NEW_SET:-}
+OLD_SET=${OLD_SET:-}
 WORK=${WORK_DIR:-$(mktemp -d)}
 mkdir -p "$WORK" || exit 1
 if [ -z "${WORK_DIR:-}" ]; then  # a temporary folder: remove it and its worktree at the end
   trap 'git -C "$root" worktree remove --force "$WORK/base" 2>/dev/null; rm -rf "$WORK"' EXIT
 fi
 echo "machine: $(nproc) cores; start: $(date -u '+%F %T') UTC; uptime: $(uptime)"
-echo "new: $FLEXMEM ($(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet HEAD || echo ' + uncommitted changes'))"
+echo "new: $FLEXMEM ($(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet HEAD || echo ' + uncommitted changes'))${NEW_SET:+, --set $NEW_SET}"
 
 # The older commit: its own worktree and Release build (flexmem target only), reused if present.
 old=""
@@ -70,14 +74,16 @@ results=$WORK/results.txt
 : > "$results"
 run_one() {  # label binary tree boundary threads rep
   local label=$1 bin=$2 tree=$3 b=$4 t=$5 rep=$6
-  local case_file out log
+  local case_file out log kv sets=()
+  if [ "$label" = new ]; then for kv in $NEW_SET; do sets+=(--set "$kv"); done; fi
+  if [ "$label" = old ]; then for kv in $OLD_SET; do sets+=(--set "$kv"); done; fi
   case_file=$(make_case "$tree" "$b" "$label")
   out=$WORK/out-$label-$b-t$t-r$rep
   log=$out.log
   rm -rf "$out"
   local t0 t1
   t0=$(date +%s.%N)
-  OMP_NUM_THREADS=$t /usr/bin/time -v "$bin" triaxial "$case_file" --out "$out" --threads "$t" --no-plots > "$log" 2>&1 < /dev/null
+  OMP_NUM_THREADS=$t /usr/bin/time -v "$bin" triaxial "$case_file" "${sets[@]}" --out "$out" --threads "$t" --no-plots > "$log" 2>&1 < /dev/null
   local rc=$?
   t1=$(date +%s.%N)
   /usr/bin/python3 - "$log" "$label" "$b" "$t" "$t0" "$t1" "$rc" "$STRAIN" "$STRAIN_FULL" >> "$results" <<'PY'

@@ -20,6 +20,9 @@ struct DemConfig {
   double skin = -1.0;            // m, Verlet skin; < 0: 0.1 * the mean radius at the first build
   int threads = 0;               // OpenMP threads; 0 = omp_get_max_threads()
   bool track_energy = false;     // accumulate work and dissipation (costs ~10 %)
+  // Dashpots corrected towards the end-of-step velocity, so that they no longer limit the
+  // stable step (docs/time_step.md); false: read at the half-step velocity, as LAMMPS does.
+  bool implicit_dashpots = false;
   Eigen::Vector3d radial_axis_point = Eigen::Vector3d::Zero();  // for Dof::fix_radial
   Eigen::Vector3d radial_axis = Eigen::Vector3d::UnitZ();
 };

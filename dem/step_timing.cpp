@@ -11,6 +11,7 @@ std::string describe_step_timing(const StepTiming& t, double step_seconds) {
   std::vector<std::pair<std::string, double>> parts = {
       {"first kick and drift", t.kick_drift}, {"neighbour lists", t.neighbour_lists}, {"pairs", t.pairs},
       {"membrane lattice pairs", t.lattice_pairs}, {"walls and loads", t.walls_and_loads}, {"bonds", t.bonds},
+      {"implicit dashpots", t.implicit_dashpots},
       {"second kick", t.second_kick}};
   for (const auto& [name, seconds] : t.contributors) parts.emplace_back(name, seconds);
   double timed = 0.0;

@@ -15,6 +15,7 @@ struct StepTiming {  // s, summed over the steps since the last reset
   double lattice_pairs = 0.0;    // pairs with a membrane ball
   double walls_and_loads = 0.0;  // wall contacts, gravity, external loads, wall-load sums
   double bonds = 0.0;
+  double implicit_dashpots = 0.0;  // the dashpot correction (DemConfig::implicit_dashpots)
   double second_kick = 0.0;      // second half kick (fused into walls_and_loads without bonds or contributors)
   std::vector<std::pair<std::string, double>> contributors;  // per force contributor, in call order
   int steps = 0;

@@ -11,6 +11,7 @@
 //      (system_lattice.cpp), the bulk list keeps the other bodies' pairs
 //   3. F, T = pair contacts (bulk list, then lattice pairs), walls, gravity, external_force/torque,
 //      bonds, then the force contributors in their order (see add_force_contributor)
+//   3b. with DemConfig::implicit_dashpots, the dashpot forces corrected (system_dashpots.cpp)
 //   4. local damping (kept in F, T); v += dt/2 F/m, w += dt/2 T/I; wall loads measured; servo speeds updated
 // Forces are reduced in a fixed order: every particle sums its pair and bond forces in
 // ascending pair / lattice entry / bond order whatever the split of the work, so the same case gives bitwise
@@ -24,7 +25,8 @@
 // system_neighbours.cpp (bond exclusions, list build, critical step estimate),
 // system_forces.cpp (pair rows, wall contacts, bonds, force contributors, evaluate),
 // system_lattice.cpp (the lattice bodies' pair list: split from the search, evaluated by rows),
-// system_step.cpp (velocity Verlet first half, step, run), system_measures.cpp (contacts,
+// system_step.cpp (velocity Verlet first half, step, run), system_dashpots.cpp (implicit
+// dashpots), system_measures.cpp (contacts,
 // bonds, energies, momenta), system_state.cpp (get_state, put_state); system_kernels.hpp
 // holds the inline kick and reduction blocks they share.
 #include <array>
@@ -124,6 +126,9 @@ class DemSystem {
   int threads() const;
   // OpenMP threads from now on (0 = omp_get_max_threads()); results do not depend on it.
   void set_threads(int threads);
+  // Dashpots read at the half-step velocity (false) or corrected towards the end-of-step
+  // velocity by one Jacobi sweep (true, system_dashpots.cpp); from the next step on.
+  void set_implicit_dashpots(bool on) { config_.implicit_dashpots = on; }
 
   // ---- time stepping
   // Critical time step estimate (time_step.hpp) over bonds and all pairs and wall
@@ -187,6 +192,7 @@ class DemSystem {
   template <bool Track> void particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s);
   template <bool Track> void finish_particle(int i, double dt, Sums& s);
   void bond_forces(double dt, bool update);
+  void correct_dashpots(double dt);  // config_.implicit_dashpots (system_dashpots.cpp)
   // Bodies of a bonded lattice: every body of their material has a bond (the ball membrane).
   std::vector<unsigned char> lattice_bodies() const;
   void split_lattice_pairs(NeighbourList& all, std::vector<Vec3>& shear);
@@ -258,6 +264,7 @@ class DemSystem {
     double cn, cs;
   };
   std::vector<BondDashpots> bond_dashpots_;
+  bool damped_bonds_ = false;  // some bond has a dashpot
   std::vector<int> bond_row_, bond_entry_;  // per particle: its bonds ascending, ~k where it is j
   std::vector<int> bonded_;                 // particles with bonds
   std::vector<Vec3> bond_force_, bond_arm_;
@@ -276,6 +283,17 @@ class DemSystem {
   std::vector<unsigned char> deferred_;     // per particle: receives ghosts (empty on one thread)
   int deferred_threads_ = 0, deferred_builds_ = -1;
   std::vector<WallLoad> wall_partial_;
+
+  // Implicit dashpots (system_dashpots.cpp): every damped link of this evaluation, and per body
+  // the diagonal of the damping matrix and the velocity change (translation, rotation).
+  struct DashpotLink {
+    int i, j, wall;  // j = -1 for a wall contact (wall: plane ids, then cylinders), else wall = -1
+    double n[3];     // unit, from j (or the wall) to i
+    double cn, ct;   // N s/m; ct = 0 for a sliding or frictionless contact
+  };
+  std::vector<DashpotLink> dashpot_links_;
+  std::vector<double> dashpot_diag_, dashpot_dv_;  // 6 per body, zero outside the linked bodies
+  std::vector<int> dashpot_bodies_;                 // the linked bodies of this correction
 
   double time_ = 0.0;
   std::int64_t step_ = 0;

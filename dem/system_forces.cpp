@@ -334,12 +334,14 @@ void DemSystem::build_bond_stream() {
   const int nbnd = static_cast<int>(bonds_.size());
   const int n = p_.size();
   bond_dashpots_.resize(nbnd);
+  damped_bonds_ = false;
   for (int k = 0; k < nbnd; ++k) {
     const Bond& b = bonds_[k];
     const BondParams& bp = bond_params_[b.params];
     const double meff = effective_mass(p_.mass[b.i], p_.mass[b.j]);
     bond_dashpots_[k] = {2.0 * bp.normal_damping_ratio * std::sqrt(meff * bp.normal_stiffness),
                          2.0 * bp.shear_damping_ratio * std::sqrt(meff * bp.shear_stiffness)};
+    damped_bonds_ = damped_bonds_ || bond_dashpots_[k].cn != 0.0 || bond_dashpots_[k].cs != 0.0;
   }
   bond_row_.assign(n + 1, 0);
   for (const Bond& b : bonds_) {

@@ -123,11 +123,15 @@ void DemSystem::step(double dt) {
     check_time_step(dt);
   }
   clock.lap(timing_.neighbour_lists);
-  const bool fuse = bonds_.empty() && !has_contributors();
+  const bool fuse = bonds_.empty() && !has_contributors() && !config_.implicit_dashpots;
   if (track)
     evaluate<true>(dt, true, zeroed, fuse, &clock);
   else
     evaluate<false>(dt, true, zeroed, fuse, &clock);
+  if (config_.implicit_dashpots) {
+    correct_dashpots(dt);
+    clock.lap(timing_.implicit_dashpots);
+  }
   if (!fuse) {
 #pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (int b = 0; b < nb; ++b) {

@@ -141,6 +141,7 @@ void write_dem_state(H5File& f, const std::string& g, const dem::DemState& s) {
                                     c.radial_axis_point[1], c.radial_axis_point[2], c.radial_axis[0],
                                     c.radial_axis[1], c.radial_axis[2], c.skin});
   f.write(p + "config/ints", I64{c.threads, c.track_energy ? 1 : 0});
+  f.write(p + "config/implicit_dashpots", I64{c.implicit_dashpots ? 1 : 0});
   f.write(p + "clock", F64{s.time, s.skin});
   f.write(p + "counters", I64{s.step, s.forces_current ? 1 : 0, s.contact_table_size});
   const dem::Particles& q = s.particles;
@@ -226,6 +227,8 @@ dem::DemState read_dem_state(const H5File& f, const std::string& g) {
   const I64 ci = get_ints(f, p + "config/ints", 2, rows);
   s.config.threads = static_cast<int>(ci[0]);
   s.config.track_energy = ci[1] != 0;
+  if (f.exists(p + "config/implicit_dashpots"))  // absent in state files before the key
+    s.config.implicit_dashpots = get_ints(f, p + "config/implicit_dashpots", 1, rows)[0] != 0;
   const F64 clock = get_rows(f, p + "clock", 2, rows);
   s.time = clock[0], s.skin = clock[1];
   const I64 counters = get_ints(f, p + "counters", 3, rows);

@@ -59,6 +59,8 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.run.timestep; });
   add("run.threads", "-", closed(0, 1024), "OpenMP threads; 0 = automatic, the fastest of all available, half of them, ..., 1, timed while running (results do not depend on it)",
       [](TriaxialCase& c) { return &c.run.threads; });
+  add("run.dashpots", "", {}, "contact and bond dashpots read at the half-step velocity (as LAMMPS), or implicit: corrected towards the end-of-step velocity, which lifts the stable step (docs/time_step.md)",
+      [](TriaxialCase& c) { return &c.run.dashpots; }, {"half_step", "implicit"});
   // [test]
   add("test.boundary", "", {}, "lateral boundary: bonded-ball membrane, FEM membrane on the same mesh, or servo-controlled rigid cylinder",
       [](TriaxialCase& c) { return &c.test.boundary; }, lateral_boundary_names());
@@ -394,6 +396,11 @@ void validate_run(const TriaxialCase& c) {
   if (c.test.boundary != "ball" && c.membrane.area_term == "on") {
     fail(c, "membrane.area_term", "membrane.area_term = \"on\" with test.boundary = \"" + c.test.boundary +
                                       "\": only the ball membrane takes an area term; use \"auto\" or \"off\"");
+  }
+  if (c.run.dashpots == "implicit" && c.test.boundary == "fem") {
+    fail(c, "run.dashpots", "run.dashpots = \"implicit\" with test.boundary = \"fem\": the FEM membrane's sphere-triangle contacts "
+                            "keep their dashpots at the half-step velocity, so the step it allows would not be stable; use "
+                            "run.dashpots = \"half_step\" with the FEM membrane");
   }
   if (c.membrane.bending && c.test.boundary != "fem") {
     fail(c, "membrane.bending", "membrane.bending = true with test.boundary = \"" + c.test.boundary +

@@ -22,6 +22,7 @@ struct RunParameters {
   double timestep_fraction = 0.25;  // of the critical time step
   double timestep = 0.0;            // s, 0 = automatic
   std::int64_t threads = 0;         // 0 = automatic (triaxial/thread_count.hpp)
+  std::string dashpots = "half_step";  // "half_step" or "implicit" (DemConfig::implicit_dashpots)
 };
 
 struct TestParameters {

@@ -88,6 +88,7 @@ TriaxialSummary TriaxialRun::execute() {
   const OmpThreadsRestore omp_threads;
   threads_ = ThreadCountTuner(static_cast<int>(case_.run.threads), omp_threads.threads, options_.thread_trials);
   sys_->set_threads(static_cast<int>(case_.run.threads));  // this run's count, not the one its checkpoint was written with
+  sys_->set_implicit_dashpots(case_.run.dashpots == "implicit");  // likewise: a carried-on run may change it
   csv_ = std::make_unique<HistoryCsv>(options_.out_dir / "history.csv", record_.history);
   start_time_ = last_checkpoint_ = last_progress_ = Clock::now();
   wall_before_ = st_.wall_seconds;

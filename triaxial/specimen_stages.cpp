@@ -16,6 +16,7 @@ using dem::Vec3;
 void TriaxialRun::start_fresh() {
   dem::DemConfig config;
   config.threads = static_cast<int>(case_.run.threads);
+  config.implicit_dashpots = case_.run.dashpots == "implicit";
   sys_ = std::make_unique<dem::DemSystem>(config);
   const SpecimenParameters& s = case_.specimen;
   const double wall_radius = 0.5 * s.diameter;

@@ -97,6 +97,13 @@ TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]")
   CHECK_THAT(error_of("[membrane]\nbending = true\n"),
              Catch::Contains("membrane.bending = true") && Catch::Contains("test.boundary = \"ball\"") && Catch::Contains("only the FEM membrane"));
   CHECK_THAT(error_of("[test]\nboundary = \"rigid\"\n[membrane]\nbending = true\n"), Catch::Contains("membrane.bending"));
+  // Implicit dashpots for the DEM contacts of the ball membrane and the rigid wall; the FEM
+  // membrane's contacts have none, so that pair is refused naming both keys.
+  CHECK(error_of("[run]\ndashpots = \"implicit\"\n").empty());
+  CHECK(error_of("[run]\ndashpots = \"implicit\"\n[test]\nboundary = \"rigid\"\n").empty());
+  CHECK_THAT(error_of("[run]\ndashpots = \"implicit\"\n[test]\nboundary = \"fem\"\n"),
+             Catch::Contains("run.dashpots = \"implicit\"") && Catch::Contains("test.boundary = \"fem\""));
+  CHECK_THAT(error_of("[run]\ndashpots = \"explicit\"\n"), Catch::Contains("run.dashpots") && Catch::Contains("\"half_step\", \"implicit\""));
   CHECK_THAT(error_of("[test]\nboundary = \"fem\"\n[membrane]\nbending = 1\n"),
              Catch::Contains("membrane.bending") && Catch::Contains("true or false"));
   // A comparison's template: bending goes to the FEM boundary alone, every boundary's case is checked.

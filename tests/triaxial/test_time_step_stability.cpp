@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -100,9 +101,12 @@ struct Link {
   double kn, kt;
 };
 
-double omega_max(const std::vector<double>& mass, const std::vector<double>& inertia, const std::vector<double>& radius,
-                 const std::vector<Link>& links) {
-  const int n = static_cast<int>(mass.size()), dofs = 6 * n;
+// sum over links of a_n bn^T bn + a_t bt^T bt: the stiffness (a = kn, kt) or the damping matrix
+// (a = the dashpot coefficients) of the links.
+using LinkCoefficients = std::function<std::array<double, 2>(const Link&)>;
+Eigen::MatrixXd link_matrix(int n, const std::vector<double>& radius, const std::vector<Link>& links,
+                            const LinkCoefficients& coefficients) {
+  const int dofs = 6 * n;
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(dofs, dofs);
   for (const Link& l : links) {
     Eigen::Matrix3d N;  // N a = n x a
@@ -117,13 +121,64 @@ double omega_max(const std::vector<double>& mass, const std::vector<double>& ine
       bt.block<3, 3>(0, 6 * l.j) = -P;
       bt.block<3, 3>(0, 6 * l.j + 3) = radius[l.j] * N;
     }
-    K += l.kn * bn.transpose() * bn + l.kt * bt.transpose() * bt;
+    const std::array<double, 2> a = coefficients(l);
+    K += a[0] * bn.transpose() * bn + a[1] * bt.transpose() * bt;
   }
-  Eigen::VectorXd s(dofs);  // M^-1/2
-  for (int i = 0; i < n; ++i)
-    for (int d = 0; d < 3; ++d) s[6 * i + d] = 1.0 / std::sqrt(mass[i]), s[6 * i + 3 + d] = 1.0 / std::sqrt(inertia[i]);
+  return K;
+}
+
+Eigen::VectorXd lumped_masses(const std::vector<double>& mass, const std::vector<double>& inertia) {
+  Eigen::VectorXd M(6 * mass.size());
+  for (std::size_t i = 0; i < mass.size(); ++i)
+    for (int d = 0; d < 3; ++d) M[6 * i + d] = mass[i], M[6 * i + 3 + d] = inertia[i];
+  return M;
+}
+
+double omega_max(const std::vector<double>& mass, const std::vector<double>& inertia, const std::vector<double>& radius,
+                 const std::vector<Link>& links) {
+  const Eigen::MatrixXd K = link_matrix(static_cast<int>(mass.size()), radius, links,
+                                        [](const Link& l) { return std::array<double, 2>{l.kn, l.kt}; });
+  const Eigen::VectorXd s = lumped_masses(mass, inertia).cwiseSqrt().cwiseInverse();  // M^-1/2
   const Eigen::MatrixXd A = s.asDiagonal() * K * s.asDiagonal();
   return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
+}
+
+// Spectral radius of one step of the linearised scheme, written out from its definition (not from the
+// engine): state (u, v, F) at a full step, h = dt / 2,
+//   v' = v + h M^-1 F,  u+ = u + dt v',  F+ = -K u+ - C v'   (dashpots at the half-step velocity)
+//   implicit dashpots: dv = h (M + h diag C)^-1 F+,  F+ <- F+ - C dv   (one Jacobi sweep)
+//   v+ = v' + h M^-1 F+.
+// Stable while it is <= 1.
+double step_spectral_radius(const Eigen::VectorXd& M, const Eigen::MatrixXd& K, const Eigen::MatrixXd& C, double dt,
+                            bool implicit) {
+  const int d = static_cast<int>(M.size());
+  const double h = 0.5 * dt;
+  const Eigen::VectorXd Mi = M.cwiseInverse();
+  const Eigen::VectorXd jacobi = (M + h * C.diagonal()).cwiseInverse();
+  Eigen::MatrixXd A(3 * d, 3 * d);
+  for (int e = 0; e < 3 * d; ++e) {
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(3 * d);
+    s[e] = 1.0;
+    const Eigen::VectorXd vh = s.segment(d, d) + h * Mi.cwiseProduct(s.segment(2 * d, d));
+    const Eigen::VectorXd u = s.segment(0, d) + dt * vh;
+    Eigen::VectorXd F = -K * u - C * vh;
+    if (implicit) F -= C * (h * jacobi.cwiseProduct(F));
+    A.col(e) << u, vh + h * Mi.cwiseProduct(F), F;
+  }
+  return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().cwiseAbs().maxCoeff();
+}
+
+// Smallest fraction of `estimate` in [lo, hi] at which the linearised scheme grows (bisection).
+double scheme_onset(const Eigen::VectorXd& M, const Eigen::MatrixXd& K, const Eigen::MatrixXd& C, double estimate,
+                    bool implicit, double lo, double hi) {
+  auto grows = [&](double f) { return step_spectral_radius(M, K, C, f * estimate, implicit) > 1.0 + 1e-6; };  // a free spin reads ~1 + 1e-8
+  REQUIRE_FALSE(grows(lo));
+  if (!grows(hi)) return hi;
+  while (hi - lo > 2e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (grows(mid) ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 double damped_factor(double z) { return std::sqrt(1.0 + z * z) - z; }
@@ -135,10 +190,13 @@ struct Column {
   double r1 = 3e-3, r2 = 3e-3, rho1 = 920.0, rho2 = 920.0;
   double kn = 2e6, kt = 1e6, beta = 0.0;
   bool bonded = false, one = false;
+  bool implicit_dashpots = false;  // run.dashpots = "implicit"
 };
 
 DemSystem column_system(const Column& q, std::vector<Link>* links = nullptr) {
-  DemSystem sys;
+  DemConfig config;
+  config.implicit_dashpots = q.implicit_dashpots;
+  DemSystem sys(config);
   const int a = sys.add_material({q.rho1, 1.0, 0.0}), b = sys.add_material({q.rho2, 1.0, 0.0});
   LinearContactParams law = elastic_law(q.kn, q.kt, 1e3);  // mu large: no sliding
   law.normal_damping_ratio = law.shear_damping_ratio = q.beta;
@@ -184,6 +242,20 @@ double column_limit(const Column& q) {
   return 2.0 / omega_max(p.mass, p.inertia, p.radius, links) / sys.critical_time_step();
 }
 
+// The onset of the linearised scheme (step_spectral_radius) for the column, dashpots as set by q.
+double column_scheme_onset(const Column& q, double lo) {
+  std::vector<Link> links;
+  DemSystem sys = column_system(q, &links);
+  const Particles& p = sys.particles();
+  const int n = p.size();
+  const Eigen::MatrixXd K = link_matrix(n, p.radius, links, [](const Link& l) { return std::array<double, 2>{l.kn, l.kt}; });
+  const Eigen::MatrixXd C = link_matrix(n, p.radius, links, [&](const Link& l) {
+    const double meff = l.j >= 0 ? p.mass[l.i] * p.mass[l.j] / (p.mass[l.i] + p.mass[l.j]) : p.mass[l.i];
+    return std::array<double, 2>{2 * q.beta * std::sqrt(meff * l.kn), 2 * q.beta * std::sqrt(meff * l.kt)};
+  });
+  return scheme_onset(lumped_masses(p.mass, p.inertia), K, C, sys.critical_time_step(), q.implicit_dashpots, lo, 1.0);
+}
+
 double column_onset(const Column& q, double lo) {
   return onset([&](double f) { return dem_grows({[&] { return column_system(q); }}, f); }, lo, 1.0);
 }
@@ -200,11 +272,13 @@ double bonded_pair_closed_form(const Column& q) {
 
 // Simple cubic block of n^3 equal spheres, every contact and the six walls at overlap delta (in
 // equilibrium by symmetry), contacts of Table 2 (kn 2e6, kt 1e6) with damping ratio beta.
-DemSystem cubic_block(int n, double beta, std::vector<Link>* links = nullptr) {
+DemSystem cubic_block(int n, double beta, std::vector<Link>* links = nullptr, bool implicit_dashpots = false) {
   const double r = 3.5e-3, delta = 1e-5, s = 2 * r - delta;
   LinearContactParams law = elastic_law(2e6, 1e6, 1e3);
   law.normal_damping_ratio = law.shear_damping_ratio = beta;
-  DemSystem sys = make_system(law, 920.0);
+  DemConfig config;
+  config.implicit_dashpots = implicit_dashpots;
+  DemSystem sys = make_system(law, 920.0, config);
   auto id = [n](int i, int j, int k) { return (k * n + j) * n + i; };
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
@@ -299,6 +373,27 @@ TEST_CASE("stability: membrane ball - particle contact, against M^-1 K, and damp
                                                        << f1 << " x the estimate");
 }
 
+TEST_CASE("stability: implicit dashpots on the damped columns (spheres, membrane ball on a particle), against the linear analysis",
+          "[triaxial][time_step][stability]") {
+  // The two damped columns above (damping ratio 0.5) with run.dashpots = "implicit": each engine
+  // onset against the linearised scheme; the engine refuses a step above its estimate, so 1 reads as 1.
+  Column spheres;
+  spheres.beta = 0.5;
+  Column ball = spheres;
+  ball.r1 = 1e-3, ball.rho1 = 2000.0 * 40.0, ball.r2 = 3.5e-3;
+  for (Column* q : {&spheres, &ball}) {
+    const double half_step = column_onset(*q, 0.05);
+    CHECK(half_step == Approx(column_scheme_onset(*q, 0.05)).epsilon(0.02));
+    q->implicit_dashpots = true;
+    const double implicit = column_onset(*q, 0.05);
+    const double linear = column_scheme_onset(*q, 0.05);
+    CHECK(implicit == Approx(linear).epsilon(0.02));
+    CHECK(implicit > 1.5 * half_step);
+    WARN((q == &spheres ? "two spheres" : "membrane ball on a particle") << " between walls, damping ratio 0.5: onset "
+         << half_step << " with dashpots at the half-step velocity, " << implicit << " implicit (linear analysis " << linear << ")");
+  }
+}
+
 TEST_CASE("stability: membrane bonds (pair and hexagonal patch), against the closed form and M^-1 K",
           "[triaxial][time_step][stability]") {
   // Bond stiffness of the T1 membrane (Eq. 25: E 1.25 MPa, nu 0.2, t 0.3 mm), ball r 1 mm, no bond
@@ -352,6 +447,35 @@ TEST_CASE("stability: contact lattice with rotation inside walls, against M^-1 K
   CHECK(default_fraction() * margin < f1);
   WARN("cubic block onset: undamped " << f0 << " (2 / omega_max = " << exact / estimate << "), damping ratio 0.5 " << f1
                                       << " x the estimate");
+}
+
+TEST_CASE("stability: implicit dashpots lift the damped onset of the contact lattice, against the scheme's linear analysis",
+          "[triaxial][time_step][stability]") {
+  // The 3 x 3 x 3 block at damping ratio 0.5, dashpots at the half-step velocity and with the
+  // implicit correction (run.dashpots = "implicit"): each engine onset against the spectral radius
+  // of the linearised scheme on the assembled M, K and C (c = 2 beta sqrt(m_eff k), m_eff = m / 2
+  // between two spheres, m against a wall).
+  const double r = 3.5e-3, m = sphere_mass(r, 920.0), beta = 0.5;
+  std::vector<Link> links;
+  DemSystem probe = cubic_block(3, beta, &links);
+  const double estimate = probe.critical_time_step();
+  const std::vector<double> radius(27, r);
+  const Eigen::VectorXd M = lumped_masses(std::vector<double>(27, m), std::vector<double>(27, 0.4 * m * r * r));
+  const Eigen::MatrixXd K = link_matrix(27, radius, links, [](const Link& l) { return std::array<double, 2>{l.kn, l.kt}; });
+  const Eigen::MatrixXd C = link_matrix(27, radius, links, [&](const Link& l) {
+    const double meff = l.j >= 0 ? 0.5 * m : m;
+    return std::array<double, 2>{2 * beta * std::sqrt(meff * l.kn), 2 * beta * std::sqrt(meff * l.kt)};
+  });
+  const double half_step = onset([&](double f) { return dem_grows({[] { return cubic_block(3, 0.5); }}, f); }, 0.05, 1.0);
+  const double half_step_linear = scheme_onset(M, K, C, estimate, false, 0.05, 1.0);
+  CHECK(half_step == Approx(half_step_linear).epsilon(0.02));
+  const double implicit = onset([&](double f) { return dem_grows({[] { return cubic_block(3, 0.5, nullptr, true); }}, f); }, 0.05, 1.0);
+  const double implicit_linear = scheme_onset(M, K, C, estimate, true, 0.05, 1.0);
+  CHECK(implicit == Approx(implicit_linear).epsilon(0.02));
+  CHECK(implicit > 2.5 * half_step);
+  WARN("cubic block, damping ratio 0.5: onset with dashpots at the half-step velocity "
+       << half_step << " (linear analysis " << half_step_linear << "), implicit dashpots " << implicit
+       << " (linear analysis " << implicit_linear << ") x the estimate");
 }
 
 TEST_CASE("stability: FEM membrane (SVK triangles, lumped mass), against M^-1 K", "[triaxial][time_step][stability]") {

@@ -1,0 +1,180 @@
+// Implicit dashpots (DemConfig::implicit_dashpots). Velocity Verlet reads each dashpot at the
+// half-step velocity v_{n+1/2}; with many contacts per body the stiffest modes are overdamped
+// and that lag limits the stable step to ~0.31 x the undamped estimate (docs/time_step.md).
+// Reading the dashpots at the end-of-step velocity instead, (M + h C) dv = h F with h = dt / 2,
+// C the damping matrix of every dashpot and F the forces just evaluated, lifts the limit to the
+// undamped one. The system is approximated by one Jacobi sweep: dv = h (M + h D)^-1 F with D
+// the diagonal of C, and every dashpot then adds -C dv to the forces, which the second half kick
+// and the next step's first one use. Sliding and frictionless contacts keep their tangential
+// force (their shear dashpot is inside the Coulomb cap, not linear). The sweeps run in a fixed
+// order on one thread, so the result does not depend on the thread count.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "dem/system.hpp"
+#include "dem/system_kernels.hpp"
+
+namespace flexmem::dem {
+
+namespace {
+
+// Shear dashpot of a frictional contact that is not sliding (the law's cap after its update:
+// a sliding contact's spring sits exactly at mu |Fn|). dv = v_i - v_j, spin = r_i w_i + r_j w_j.
+double linear_shear_dashpot(const LinearContactCoeffs& c, const double* n, double overlap, const Vec3& dv,
+                            const Vec3& spin, const Vec3& shear) {
+  if (c.ct == 0.0) return 0.0;
+  const double vn = dv[0] * n[0] + dv[1] * n[1] + dv[2] * n[2];
+  const double fn = c.kn * overlap - c.cn * vn;
+  const double cap = c.mu * std::abs(fn);
+  double ft2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    const int e = (d + 1) % 3, g = (d + 2) % 3;
+    const double t = dv[d] - vn * n[d] - (spin[e] * n[g] - spin[g] * n[e]);  // dv - vn n - spin x n
+    const double f = c.kt * shear[d] + c.ct * t;
+    ft2 += f * f;
+  }
+  return ft2 >= cap * cap * (1.0 - 1e-9) ? 0.0 : c.ct;
+}
+
+}  // namespace
+
+void DemSystem::correct_dashpots(double dt) {
+  const int n = p_.size();
+  const int P = static_cast<int>(planes_.size());
+  std::vector<DashpotLink>& links = dashpot_links_;
+  links.clear();
+  const Vec3* x = p_.position.data();
+  const Vec3* v = p_.velocity.data();
+  const Vec3* w = p_.angular_velocity.data();
+  const double* r = p_.radius.data();
+  auto pair = [&](int i, int j, const LinearContactCoeffs& c, const Vec3& shear) {
+    if (c.cn == 0.0 && c.ct == 0.0) return;
+    const Vec3 d = x[i] - x[j];
+    const double rsq = d.squaredNorm(), radsum = r[i] + r[j];
+    if (rsq >= radsum * radsum) return;
+    const double dist = std::sqrt(rsq), inv = 1.0 / dist;
+    const double nrm[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+    const double ct = linear_shear_dashpot(c, nrm, radsum - dist, v[i] - v[j], r[i] * w[i] + r[j] * w[j], shear);
+    links.push_back({i, j, -1, {nrm[0], nrm[1], nrm[2]}, c.cn, ct});
+  };
+  for_each_pair(pair);
+  // Walls: the contacts this evaluation found (touch bits), with the law's coefficients.
+  auto damped = [](const LinearContactParams& cp) {
+    return cp.damping == DampingForm::critical_ratio ? cp.normal_damping_ratio > 0.0 || cp.shear_damping_ratio > 0.0
+                                                     : cp.normal_damping_rate > 0.0 || cp.shear_damping_rate > 0.0;
+  };
+  std::uint32_t damped_walls = 0;  // walls with a dashpot for some material
+  for (int k = 0; k < P + static_cast<int>(cylinders_.size()); ++k) {
+    const int mat = k < P ? planes_[k].material : cylinders_[k - P].material;
+    for (int b = 0; b < table_size_; ++b)
+      if (table_set_[mat * table_size_ + b] != no_contact && damped(table_[mat * table_size_ + b])) damped_walls |= 1u << k;
+  }
+  for (int i = 0; i < n && damped_walls != 0; ++i)
+    for (std::uint32_t todo = wall_touch_[i] & damped_walls; todo; todo &= todo - 1) {
+      const int k = std::countr_zero(todo);
+      Vec3 nrm, vw;
+      double gap = 0.0;
+      int mat = 0;
+      if (k < P) {
+        const PlaneWall& pw = planes_[k];
+        nrm = pw.normal, vw = pw.velocity, mat = pw.material;
+        gap = (x[i] - pw.point).dot(pw.normal);
+      } else {
+        const CylinderWall& cw = cylinders_[k - P];
+        const Vec3 rel = x[i] - cw.axis_point;
+        const Vec3 rad = rel - rel.dot(cw.axis) * cw.axis;
+        const double rho = rad.norm();
+        nrm = -rad / rho, vw = -cw.radial_velocity * nrm, mat = cw.material;
+        gap = cw.radius - rho;
+      }
+      const LinearContactParams& cp = table_[mat * table_size_ + p_.material[i]];
+      const LinearContactCoeffs c{cp.normal_stiffness, cp.shear_stiffness, cp.friction,
+                                  normal_damping_coefficient(cp, p_.mass[i]), shear_damping_coefficient(cp, p_.mass[i])};
+      if (c.cn == 0.0 && c.ct == 0.0) continue;
+      const double ct = linear_shear_dashpot(c, nrm.data(), r[i] - gap, v[i] - vw, r[i] * w[i], wall_shear_[k][i]);
+      links.push_back({i, -1, k, {nrm[0], nrm[1], nrm[2]}, c.cn, ct});
+    }
+  // Bonds: linear dashpots, no cap.
+  for (std::size_t k = 0; k < bonds_.size() && damped_bonds_; ++k) {
+    const Bond& b = bonds_[k];
+    const BondDashpots& c = bond_dashpots_[k];
+    if (b.broken || (c.cn == 0.0 && c.cs == 0.0)) continue;
+    const Vec3 nrm = (x[b.i] - x[b.j]).normalized();
+    links.push_back({b.i, b.j, -1, {nrm[0], nrm[1], nrm[2]}, c.cn, c.cs});
+  }
+  if (links.empty()) return;
+
+  // D, the diagonal of C: a dashpot c on n . dv adds c n_d^2 to translation dof d; the shear
+  // dashpot on the slip (1 - n n^T) dv - (r w) x n adds c (1 - n_d^2) to it and c r^2 (1 - n_d^2)
+  // to rotation dof d. D and dv stay zero outside the linked bodies (reset below).
+  const double h = 0.5 * dt;
+  dashpot_diag_.resize(6 * static_cast<std::size_t>(n), 0.0);
+  dashpot_dv_.resize(6 * static_cast<std::size_t>(n), 0.0);
+  dashpot_bodies_.clear();
+  double* D = dashpot_diag_.data();
+  double* dv = dashpot_dv_.data();
+  auto add_diag = [&](int i, const DashpotLink& l) {
+    double* Di = D + 6 * i;
+    if (Di[0] == 0.0 && Di[1] == 0.0 && Di[2] == 0.0) dashpot_bodies_.push_back(i);  // any link adds to one of them
+    const double ri2 = r[i] * r[i];
+    for (int d = 0; d < 3; ++d) {
+      const double nd2 = l.n[d] * l.n[d], td = l.ct * (1.0 - nd2);
+      Di[d] += l.cn * nd2 + td;
+      Di[3 + d] += ri2 * td;
+    }
+  };
+  for (const DashpotLink& l : links) {
+    add_diag(l.i, l);
+    if (l.j >= 0) add_diag(l.j, l);
+  }
+  // One Jacobi sweep: dv = h (M + h D)^-1 F per dof; a body with a fixed dof keeps its velocity.
+  for (int i : dashpot_bodies_) {
+    if (p_.fixity[i] != 0) continue;
+    const double hm = h * inv_mass_[i], hi = h * inv_inertia_[i];
+    const double load[6] = {p_.force[i][0], p_.force[i][1], p_.force[i][2], p_.torque[i][0], p_.torque[i][1], p_.torque[i][2]};
+    const double hw[6] = {hm, hm, hm, hi, hi, hi};
+    for (int d = 0; d < 6; ++d) dv[6 * i + d] = hw[d] * load[d] / (1.0 + hw[d] * D[6 * i + d]);
+  }
+  // Every dashpot adds -C dv: its law applied to the velocity change.
+  for (const DashpotLink& l : links) {
+    const int i = l.i, j = l.j;
+    const double ri = r[i], rj = j >= 0 ? r[j] : 0.0;
+    double rel[3], spin[3];
+    for (int d = 0; d < 3; ++d) {
+      rel[d] = dv[6 * i + d] - (j >= 0 ? dv[6 * j + d] : 0.0);
+      spin[d] = ri * dv[6 * i + 3 + d] + (j >= 0 ? rj * dv[6 * j + 3 + d] : 0.0);
+    }
+    const double* nn = l.n;
+    const double vn = rel[0] * nn[0] + rel[1] * nn[1] + rel[2] * nn[2];
+    const double t[3] = {rel[0] - vn * nn[0] - (spin[1] * nn[2] - spin[2] * nn[1]),
+                         rel[1] - vn * nn[1] - (spin[2] * nn[0] - spin[0] * nn[2]),
+                         rel[2] - vn * nn[2] - (spin[0] * nn[1] - spin[1] * nn[0])};
+    const double g[3] = {-l.ct * t[0], -l.ct * t[1], -l.ct * t[2]};  // tangential force on i
+    const double f[3] = {-l.cn * vn * nn[0] + g[0], -l.cn * vn * nn[1] + g[1], -l.cn * vn * nn[2] + g[2]};
+    const double a[3] = {nn[1] * g[2] - nn[2] * g[1], nn[2] * g[0] - nn[0] * g[2], nn[0] * g[1] - nn[1] * g[0]};
+    for (int d = 0; d < 3; ++d) {
+      p_.force[i][d] += f[d];
+      p_.torque[i][d] -= ri * a[d];
+    }
+    if (j >= 0) {
+      for (int d = 0; d < 3; ++d) {
+        p_.force[j][d] -= f[d];
+        p_.torque[j][d] -= rj * a[d];
+      }
+    } else {
+      WallLoad& load = l.wall < P ? plane_loads_[l.wall] : cylinder_loads_[l.wall - P];
+      for (int d = 0; d < 3; ++d) load.force[d] -= f[d];
+      load.normal_force -= l.cn * vn;
+    }
+  }
+  for (int i : dashpot_bodies_)
+    for (int d = 0; d < 6; ++d) D[6 * i + d] = dv[6 * i + d] = 0.0;
+  for (int k = 0; k < P; ++k) plane_loads_[k].stress = plane_loads_[k].normal_force / planes_[k].area;
+  for (std::size_t k = 0; k < cylinders_.size(); ++k) {
+    const CylinderWall& c = cylinders_[k];
+    cylinder_loads_[k].stress = cylinder_loads_[k].normal_force / (2.0 * std::numbers::pi * c.radius * c.height);
+  }
+}
+
+}  // namespace flexmem::dem
