@@ -399,8 +399,8 @@ void validate_run(const TriaxialCase& c) {
   }
   if (c.run.dashpots == "implicit" && c.test.boundary == "fem") {
     fail(c, "run.dashpots", "run.dashpots = \"implicit\" with test.boundary = \"fem\": the FEM membrane's sphere-triangle contacts "
-                            "keep their dashpots at the half-step velocity, so the step it allows would not be stable; use "
-                            "run.dashpots = \"half_step\" with the FEM membrane");
+                            "keep their dashpots at the half-step velocity, so the larger run.timestep_fraction that implicit dashpots "
+                            "allow would not be stable there; use run.dashpots = \"half_step\" with the FEM membrane");
   }
   if (c.membrane.bending && c.test.boundary != "fem") {
     fail(c, "membrane.bending", "membrane.bending = true with test.boundary = \"" + c.test.boundary +
