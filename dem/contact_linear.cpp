@@ -24,10 +24,11 @@ template <bool Update, bool ShearDamping, bool Energy>
   for (int k = 0; k < m; ++k) {
     const double dist = std::sqrt(b.rsq[k]);
     const double inv = 1.0 / dist;
-    linear_contact_lane<ShearDamping, Energy>(b.kn[k], b.kt[k], b.mu[k], b.cn[k], b.ct[k], b.dx[k] * inv, b.dy[k] * inv,
-                        b.dz[k] * inv, b.radsum[k] - dist, b.dvx[k], b.dvy[k], b.dvz[k], b.spx[k],
+    b.nx[k] = b.dx[k] * inv, b.ny[k] = b.dy[k] * inv, b.nz[k] = b.dz[k] * inv;
+    linear_contact_lane<ShearDamping, Energy>(b.kn[k], b.kt[k], b.mu[k], b.cn[k], b.ct[k], b.nx[k], b.ny[k],
+                        b.nz[k], b.radsum[k] - dist, b.dvx[k], b.dvy[k], b.dvz[k], b.spx[k],
                         b.spy[k], b.spz[k], dt, Update, b.sx[k], b.sy[k], b.sz[k], b.fx[k],
-                        b.fy[k], b.fz[k], b.ax[k], b.ay[k], b.az[k], b.fn[k], b.dvisc[k], b.dfric[k]);
+                        b.fy[k], b.fz[k], b.ax[k], b.ay[k], b.az[k], b.fn[k], b.dvisc[k], b.dfric[k], b.slid[k]);
   }
 }
 

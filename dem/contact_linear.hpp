@@ -53,12 +53,14 @@ struct LinearContactForce {
   double normal_force;         // N, kn delta - cn vn (compression > 0)
   double dissipated_viscous;   // J, dashpot work over this step (energy book-keeping)
   double dissipated_friction;  // J, shear-spring energy released by sliding this step
+  double slid;                 // 1 when the Coulomb cap bound the shear force, else 0
 };
 
 // The law on scalars, branch-free (selects only) so that linear_contact_batch vectorizes and
 // every caller (pair batch, walls, measurements) rounds exactly alike.
 // In: unit normal n (j to i), overlap, relative velocity dv = v_i - v_j, spin = r_i w_i + r_j w_j.
-// In/out: shear s. Out: force f on i, torque arm a = n x Ft, normal force fn, dissipation.
+// In/out: shear s. Out: force f on i, torque arm a = n x Ft, normal force fn, dissipation, slid = 1
+// when the Coulomb cap bound the shear force (else 0).
 // ShearDamping = false drops the ct terms (all ct == 0): same values, fewer operations.
 // Energy = false skips the dissipation outputs (left unset).
 template <bool ShearDamping = true, bool Energy = true>
@@ -66,7 +68,7 @@ template <bool ShearDamping = true, bool Energy = true>
     double kn, double kt, double mu, double cn, double ct, double nx, double ny, double nz,
     double overlap, double dvx, double dvy, double dvz, double spx, double spy, double spz,
     double dt, bool update_shear, double& sx, double& sy, double& sz, double& fx, double& fy,
-    double& fz, double& ax, double& ay, double& az, double& fn, double& dvisc, double& dfric) {
+    double& fz, double& ax, double& ay, double& az, double& fn, double& dvisc, double& dfric, double& slid) {
   const double vn = dvx * nx + dvy * ny + dvz * nz;
   // relative tangential velocity at the contact point: dv - vn n - spin x n
   const double tx = dvx - vn * nx - (spy * nz - spz * ny);
@@ -92,6 +94,7 @@ template <bool ShearDamping = true, bool Energy = true>
   const double ft2 = gx * gx + gy * gy + gz * gz;
   const double cap = mu * std::abs(fn);
   const bool slide = ft2 > cap * cap;  // Coulomb: |Ft| <= mu |Fn|
+  slid = slide ? 1.0 : 0.0;
   const double ratio = slide ? cap / std::sqrt(ft2) : 1.0;
   // sliding: the spring keeps what the cap allows
   double px, py, pz;
@@ -138,7 +141,7 @@ template <bool ShearDamping = true, bool Energy = true>
   linear_contact_lane(c.kn, c.kt, c.mu, c.cn, c.ct, n[0], n[1], n[2], overlap, dv[0], dv[1], dv[2],
                       spin[0], spin[1], spin[2], dt, update_shear, shear[0], shear[1], shear[2],
                       o.force[0], o.force[1], o.force[2], o.torque_arm[0], o.torque_arm[1],
-                      o.torque_arm[2], o.normal_force, o.dissipated_viscous, o.dissipated_friction);
+                      o.torque_arm[2], o.normal_force, o.dissipated_viscous, o.dissipated_friction, o.slid);
   return o;
 }
 
@@ -155,6 +158,7 @@ struct LinearContactBatch {
   double sx[capacity], sy[capacity], sz[capacity];
   double fx[capacity], fy[capacity], fz[capacity], ax[capacity], ay[capacity], az[capacity];
   double fn[capacity], dvisc[capacity], dfric[capacity];
+  double nx[capacity], ny[capacity], nz[capacity], slid[capacity];  // unit normal (j to i); 1 = at the Coulomb cap
 
   // Adds touching pair q (particles i, j; d = x_i - x_j, relative velocity dv = v_i - v_j, sum of
   // the contact-point spins r_i w_i + r_j w_j, stored shear displacement s); true when full.

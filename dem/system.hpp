@@ -178,13 +178,19 @@ class DemSystem {
   const LinearContactParams& contact_params(int a, int b) const;
   // `clock` (inside step) times the phases into timing_.
   template <bool Track> void evaluate(double dt, bool update, bool zeroed, bool fuse_kick, PhaseClock* clock = nullptr);
+  // A damped link of this evaluation, for the implicit dashpots (system_dashpots.cpp).
+  struct DashpotLink {
+    int i, j, wall;  // j = -1 for a wall contact (wall: plane ids, then cylinders), else wall = -1
+    double n[3];     // unit, from j (or the wall) to i
+    double cn, ct;   // N s/m; ct = 0 for a sliding or frictionless contact
+  };
   struct Ghost {  // a pair force on a particle owned by another thread
     int j;
     double f[3], a[3];
   };
   template <bool Track>
   void pair_rows(int block, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts,
-                 std::vector<Ghost>& own_late, Sums& s, LinearContactBatch& batch);
+                 std::vector<Ghost>& own_late, Sums& s, LinearContactBatch& batch, std::vector<DashpotLink>* links);
   void mark_deferred(int threads);
   template <bool Track>
   void wall_contact(int i, int mat, const Vec3& nrm, double dist, const Vec3& vw, double dt, bool update,
@@ -250,6 +256,7 @@ class DemSystem {
     std::vector<Vec3> force, arm;           // threads: per entry
     std::vector<double> viscous, friction;
     std::vector<unsigned char> active;      // threads: per entry, 1 = in contact this evaluation
+    std::vector<DashpotLink> link;          // threads, recording dashpots: per entry (cn = ct = 0: none)
   };
   LatticePairs lattice_;
 
@@ -285,12 +292,12 @@ class DemSystem {
   std::vector<WallLoad> wall_partial_;
 
   // Implicit dashpots (system_dashpots.cpp): every damped link of this evaluation, and per body
-  // the diagonal of the damping matrix and the velocity change (translation, rotation).
-  struct DashpotLink {
-    int i, j, wall;  // j = -1 for a wall contact (wall: plane ids, then cylinders), else wall = -1
-    double n[3];     // unit, from j (or the wall) to i
-    double cn, ct;   // N s/m; ct = 0 for a sliding or frictionless contact
-  };
+  // the diagonal of the damping matrix and the velocity change (translation, rotation). While
+  // record_dashpots_, the pair passes keep their damped contacts: the bulk rows per thread (thread
+  // order is row order), the lattice pairs in entry order.
+  bool record_dashpots_ = false;
+  std::vector<std::vector<DashpotLink>> bulk_links_;
+  std::vector<DashpotLink> lattice_links_;
   std::vector<DashpotLink> dashpot_links_;
   std::vector<double> dashpot_diag_, dashpot_dv_;  // 6 per body, zero outside the linked bodies
   std::vector<int> dashpot_bodies_;                 // the linked bodies of this correction

@@ -19,8 +19,8 @@ namespace flexmem::dem {
 
 namespace {
 
-// Shear dashpot of a frictional contact that is not sliding (the law's cap after its update:
-// a sliding contact's spring sits exactly at mu |Fn|). dv = v_i - v_j, spin = r_i w_i + r_j w_j.
+// Shear dashpot of a wall contact that is not sliding (the law's cap after its update: a sliding
+// contact's spring sits exactly at mu |Fn|). dv = v_i - v_wall, spin = r_i w_i.
 double linear_shear_dashpot(const LinearContactCoeffs& c, const double* n, double overlap, const Vec3& dv,
                             const Vec3& spin, const Vec3& shear) {
   if (c.ct == 0.0) return 0.0;
@@ -48,17 +48,10 @@ void DemSystem::correct_dashpots(double dt) {
   const Vec3* v = p_.velocity.data();
   const Vec3* w = p_.angular_velocity.data();
   const double* r = p_.radius.data();
-  auto pair = [&](int i, int j, const LinearContactCoeffs& c, const Vec3& shear) {
-    if (c.cn == 0.0 && c.ct == 0.0) return;
-    const Vec3 d = x[i] - x[j];
-    const double rsq = d.squaredNorm(), radsum = r[i] + r[j];
-    if (rsq >= radsum * radsum) return;
-    const double dist = std::sqrt(rsq), inv = 1.0 / dist;
-    const double nrm[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
-    const double ct = linear_shear_dashpot(c, nrm, radsum - dist, v[i] - v[j], r[i] * w[i] + r[j] * w[j], shear);
-    links.push_back({i, j, -1, {nrm[0], nrm[1], nrm[2]}, c.cn, ct});
-  };
-  for_each_pair(pair);
+  // The pairs' damped links as the force pass kept them (record_dashpots_): the bulk rows thread
+  // by thread (each thread holds a run of rows), then the lattice pairs in entry order.
+  for (const std::vector<DashpotLink>& part : bulk_links_) links.insert(links.end(), part.begin(), part.end());
+  links.insert(links.end(), lattice_links_.begin(), lattice_links_.end());
   // Walls: the contacts this evaluation found (touch bits), with the law's coefficients.
   auto damped = [](const LinearContactParams& cp) {
     return cp.damping == DampingForm::critical_ratio ? cp.normal_damping_ratio > 0.0 || cp.shear_damping_ratio > 0.0

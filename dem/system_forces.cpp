@@ -20,7 +20,7 @@ namespace flexmem::dem {
 // that also receives ghosts goes to `own_late`, so that it is summed after them, as one thread would).
 template <bool Track>
 void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vector<Ghost>& ghosts,
-                          std::vector<Ghost>& own_late, Sums& s, LinearContactBatch& B) {
+                          std::vector<Ghost>& own_late, Sums& s, LinearContactBatch& B, std::vector<DashpotLink>* links) {
   const int n = p_.size();
   const int i_end = std::min(n, (b + 1) * kBlock);
   const Vec3* __restrict x = p_.position.data();
@@ -37,6 +37,10 @@ void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vec
   const unsigned char* __restrict deferred = deferred_.empty() ? nullptr : deferred_.data();
   auto flush = [&] {
     linear_contact_batch(B, dt, update, Track);
+    if (links)
+      for (int k = 0; k < B.size; ++k)
+        if (B.cn[k] != 0.0 || B.ct[k] != 0.0)
+          links->push_back({B.i[k], B.j[k], -1, {B.nx[k], B.ny[k], B.nz[k]}, B.cn[k], B.slid[k] != 0.0 ? 0.0 : B.ct[k]});
     for (int k = 0; k < B.size; ++k) {
       const int q = B.pair[k];
       shear[q] = Vec3(B.sx[k], B.sy[k], B.sz[k]);
@@ -231,6 +235,11 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick, Ph
   if (static_cast<int>(ghosts_.size()) < nt) ghosts_.resize(nt);
   if (static_cast<int>(late_.size()) < nt) late_.resize(nt);
   mark_deferred(nt);
+  if (record_dashpots_) {
+    if (static_cast<int>(bulk_links_.size()) < nt) bulk_links_.resize(nt);
+    for (auto& l : bulk_links_) l.clear();
+    lattice_links_.clear();
+  }
   auto owned = [&](int t, int& b0, int& b1) {
     b0 = static_cast<int>(static_cast<long long>(nb) * t / nt);
     b1 = static_cast<int>(static_cast<long long>(nb) * (t + 1) / nt);
@@ -243,7 +252,8 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick, Ph
     const int lo = std::min(n, b0 * kBlock), hi = std::min(n, b1 * kBlock);
     ghosts_[t].clear();
     late_[t].clear();
-    for (int b = b0; b < b1; ++b) pair_rows<Track>(b, dt, update, hi, ghosts_[t], late_[t], sums_[b], batch_[t]);
+    std::vector<DashpotLink>* links = record_dashpots_ ? &bulk_links_[t] : nullptr;
+    for (int b = b0; b < b1; ++b) pair_rows<Track>(b, dt, update, hi, ghosts_[t], late_[t], sums_[b], batch_[t], links);
 #pragma omp barrier
     auto add = [&](const Ghost& g) {
       const double rj = p_.radius[g.j];

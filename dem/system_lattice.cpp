@@ -144,12 +144,18 @@ void DemSystem::lattice_contacts(double dt, bool update) {
     linear_contact_batch(B, dt, update, Track);
     for (int k = 0; k < B.size; ++k) shear[B.pair[k]] = Vec3(B.sx[k], B.sy[k], B.sz[k]);
   };
+  auto link_of = [](const LinearContactBatch& B, int k) {  // the damped link of contact k (implicit dashpots)
+    return DashpotLink{B.i[k], B.j[k], -1, {B.nx[k], B.ny[k], B.nz[k]}, B.cn[k], B.slid[k] != 0.0 ? 0.0 : B.ct[k]};
+  };
   double viscous = 0.0, friction = 0.0;
   if (nt == 1) {
     Vec3* __restrict f = p_.force.data();
     Vec3* __restrict t = p_.torque.data();
     auto flush = [&](LinearContactBatch& B) {
       evaluate_batch(B);
+      if (record_dashpots_)
+        for (int k = 0; k < B.size; ++k)
+          if (B.cn[k] != 0.0 || B.ct[k] != 0.0) lattice_links_.push_back(link_of(B, k));
       for (int k = 0; k < B.size; ++k) {
         if constexpr (Track) {
           viscous += B.dvisc[k];
@@ -192,10 +198,12 @@ void DemSystem::lattice_contacts(double dt, bool update) {
       lattice_.viscous.resize(entries);
       lattice_.friction.resize(entries);
     }
+    if (record_dashpots_) lattice_.link.resize(entries);
     auto flush = [&](LinearContactBatch& B) {
       evaluate_batch(B);
       for (int k = 0; k < B.size; ++k) {
         const int q = B.pair[k];
+        if (record_dashpots_) lattice_.link[q] = link_of(B, k);
         lattice_.force[q] = Vec3(B.fx[k], B.fy[k], B.fz[k]);
         lattice_.arm[q] = Vec3(B.ax[k], B.ay[k], B.az[k]);
         lattice_.active[q] = 1;
@@ -242,6 +250,9 @@ void DemSystem::lattice_contacts(double dt, bool update) {
         }
       }
     }
+    if (record_dashpots_)  // entry order: the order of the one-thread pass
+      for (int q = 0; q < entries; ++q)
+        if (lattice_.active[q] && (lattice_.link[q].cn != 0.0 || lattice_.link[q].ct != 0.0)) lattice_links_.push_back(lattice_.link[q]);
     if constexpr (Track)
       for (int q = 0; q < entries; ++q)
         if (lattice_.active[q]) {

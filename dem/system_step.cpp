@@ -124,12 +124,14 @@ void DemSystem::step(double dt) {
   }
   clock.lap(timing_.neighbour_lists);
   const bool fuse = bonds_.empty() && !has_contributors() && !config_.implicit_dashpots;
+  record_dashpots_ = config_.implicit_dashpots;  // the pair passes keep their damped contacts
   if (track)
     evaluate<true>(dt, true, zeroed, fuse, &clock);
   else
     evaluate<false>(dt, true, zeroed, fuse, &clock);
   if (config_.implicit_dashpots) {
     correct_dashpots(dt);
+    record_dashpots_ = false;
     clock.lap(timing_.implicit_dashpots);
   }
   if (!fuse) {
