@@ -2,10 +2,10 @@
 // half-step velocity v_{n+1/2}; with many contacts per body the stiffest modes are overdamped
 // and that lag limits the stable step to ~0.31 x the undamped estimate (docs/time_step.md).
 // Reading the dashpots at the end-of-step velocity instead, (M + h C) dv = h F with h = dt / 2,
-// C the damping matrix of every dashpot and F the forces just evaluated, lifts the limit to the
-// undamped one. The system is approximated by one Jacobi sweep: dv = h (M + h D)^-1 F with D
-// the diagonal of C, and every dashpot then adds -C dv to the forces, which the second half kick
-// and the next step's first one use. Sliding and frictionless contacts keep their tangential
+// C the damping matrix of every dashpot and F the forces just evaluated, would lift the limit to
+// the undamped one. One Jacobi sweep approximates it (0.84 x the estimate on a damped block, 2.7x
+// the half-step onset): dv = h (M + h D)^-1 F with D the diagonal of C, and every dashpot then adds
+// -C dv to the forces, which the second half kick and the next step's first one use. Sliding and frictionless contacts keep their tangential
 // force (their shear dashpot is inside the Coulomb cap, not linear). The sweeps run in a fixed
 // order on one thread, so the result does not depend on the thread count.
 #include <algorithm>
