@@ -193,9 +193,11 @@ class DemSystem {
                  std::vector<Ghost>& own_late, Sums& s, LinearContactBatch& batch, std::vector<DashpotLink>* links);
   void mark_deferred(int threads);
   template <bool Track>
-  void wall_contact(int i, int mat, const Vec3& nrm, double dist, const Vec3& vw, double dt, bool update,
-                    Vec3& shear, double* f, double* t, WallLoad& load, Sums& s);
-  template <bool Track> void particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s);
+  void wall_contact(int i, int wall, int mat, const Vec3& nrm, double dist, const Vec3& vw, double dt, bool update,
+                    Vec3& shear, double* f, double* t, WallLoad& load, Sums& s, std::vector<DashpotLink>* links);
+  template <bool Track>
+  void particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s, std::vector<DashpotLink>* links);
+  void refresh_wall_stresses();  // stress = normal force / area of every wall load
   template <bool Track> void finish_particle(int i, double dt, Sums& s);
   void bond_forces(double dt, bool update);
   void correct_dashpots(double dt);  // config_.implicit_dashpots (system_dashpots.cpp)
@@ -293,10 +295,10 @@ class DemSystem {
 
   // Implicit dashpots (system_dashpots.cpp): every damped link of this evaluation, and per body
   // the diagonal of the damping matrix and the velocity change (translation, rotation). While
-  // record_dashpots_, the pair passes keep their damped contacts: the bulk rows per thread (thread
-  // order is row order), the lattice pairs in entry order.
+  // record_dashpots_, the force passes keep their damped contacts: the bulk rows per thread (thread
+  // order is row order), the lattice pairs in entry order, the wall contacts per block.
   bool record_dashpots_ = false;
-  std::vector<std::vector<DashpotLink>> bulk_links_;
+  std::vector<std::vector<DashpotLink>> bulk_links_, wall_links_;
   std::vector<DashpotLink> lattice_links_;
   std::vector<DashpotLink> dashpot_links_;
   std::vector<double> dashpot_diag_, dashpot_dv_;  // 6 per body, zero outside the linked bodies

@@ -5,9 +5,10 @@
 // C the damping matrix of every dashpot and F the forces just evaluated, would lift the limit to
 // the undamped one. One Jacobi sweep approximates it (0.84 x the estimate on a damped block, 2.7x
 // the half-step onset): dv = h (M + h D)^-1 F with D the diagonal of C, and every dashpot then adds
-// -C dv to the forces, which the second half kick and the next step's first one use. Sliding and frictionless contacts keep their tangential
-// force (their shear dashpot is inside the Coulomb cap, not linear). The sweeps run in a fixed
-// order on one thread, so the result does not depend on the thread count.
+// -C dv to the forces, which the second half kick and the next step's first one use. Sliding and
+// frictionless contacts keep their tangential force (their shear dashpot is inside the Coulomb cap,
+// not linear). The sweeps run in a fixed order on one thread, so the result does not depend on the
+// thread count.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -17,77 +18,18 @@
 
 namespace flexmem::dem {
 
-namespace {
-
-// Shear dashpot of a wall contact that is not sliding (the law's cap after its update: a sliding
-// contact's spring sits exactly at mu |Fn|). dv = v_i - v_wall, spin = r_i w_i.
-double linear_shear_dashpot(const LinearContactCoeffs& c, const double* n, double overlap, const Vec3& dv,
-                            const Vec3& spin, const Vec3& shear) {
-  if (c.ct == 0.0) return 0.0;
-  const double vn = dv[0] * n[0] + dv[1] * n[1] + dv[2] * n[2];
-  const double fn = c.kn * overlap - c.cn * vn;
-  const double cap = c.mu * std::abs(fn);
-  double ft2 = 0.0;
-  for (int d = 0; d < 3; ++d) {
-    const int e = (d + 1) % 3, g = (d + 2) % 3;
-    const double t = dv[d] - vn * n[d] - (spin[e] * n[g] - spin[g] * n[e]);  // dv - vn n - spin x n
-    const double f = c.kt * shear[d] + c.ct * t;
-    ft2 += f * f;
-  }
-  return ft2 >= cap * cap * (1.0 - 1e-9) ? 0.0 : c.ct;
-}
-
-}  // namespace
-
 void DemSystem::correct_dashpots(double dt) {
   const int n = p_.size();
   const int P = static_cast<int>(planes_.size());
   std::vector<DashpotLink>& links = dashpot_links_;
   links.clear();
   const Vec3* x = p_.position.data();
-  const Vec3* v = p_.velocity.data();
-  const Vec3* w = p_.angular_velocity.data();
   const double* r = p_.radius.data();
-  // The pairs' damped links as the force pass kept them (record_dashpots_): the bulk rows thread
-  // by thread (each thread holds a run of rows), then the lattice pairs in entry order.
+  // The damped links as the force passes kept them (record_dashpots_): the bulk rows thread by
+  // thread (each thread holds a run of rows), the lattice pairs in entry order, the walls by block.
   for (const std::vector<DashpotLink>& part : bulk_links_) links.insert(links.end(), part.begin(), part.end());
   links.insert(links.end(), lattice_links_.begin(), lattice_links_.end());
-  // Walls: the contacts this evaluation found (touch bits), with the law's coefficients.
-  auto damped = [](const LinearContactParams& cp) {
-    return cp.damping == DampingForm::critical_ratio ? cp.normal_damping_ratio > 0.0 || cp.shear_damping_ratio > 0.0
-                                                     : cp.normal_damping_rate > 0.0 || cp.shear_damping_rate > 0.0;
-  };
-  std::uint32_t damped_walls = 0;  // walls with a dashpot for some material
-  for (int k = 0; k < P + static_cast<int>(cylinders_.size()); ++k) {
-    const int mat = k < P ? planes_[k].material : cylinders_[k - P].material;
-    for (int b = 0; b < table_size_; ++b)
-      if (table_set_[mat * table_size_ + b] != no_contact && damped(table_[mat * table_size_ + b])) damped_walls |= 1u << k;
-  }
-  for (int i = 0; i < n && damped_walls != 0; ++i)
-    for (std::uint32_t todo = wall_touch_[i] & damped_walls; todo; todo &= todo - 1) {
-      const int k = std::countr_zero(todo);
-      Vec3 nrm, vw;
-      double gap = 0.0;
-      int mat = 0;
-      if (k < P) {
-        const PlaneWall& pw = planes_[k];
-        nrm = pw.normal, vw = pw.velocity, mat = pw.material;
-        gap = (x[i] - pw.point).dot(pw.normal);
-      } else {
-        const CylinderWall& cw = cylinders_[k - P];
-        const Vec3 rel = x[i] - cw.axis_point;
-        const Vec3 rad = rel - rel.dot(cw.axis) * cw.axis;
-        const double rho = rad.norm();
-        nrm = -rad / rho, vw = -cw.radial_velocity * nrm, mat = cw.material;
-        gap = cw.radius - rho;
-      }
-      const LinearContactParams& cp = table_[mat * table_size_ + p_.material[i]];
-      const LinearContactCoeffs c{cp.normal_stiffness, cp.shear_stiffness, cp.friction,
-                                  normal_damping_coefficient(cp, p_.mass[i]), shear_damping_coefficient(cp, p_.mass[i])};
-      if (c.cn == 0.0 && c.ct == 0.0) continue;
-      const double ct = linear_shear_dashpot(c, nrm.data(), r[i] - gap, v[i] - vw, r[i] * w[i], wall_shear_[k][i]);
-      links.push_back({i, -1, k, {nrm[0], nrm[1], nrm[2]}, c.cn, ct});
-    }
+  for (const std::vector<DashpotLink>& part : wall_links_) links.insert(links.end(), part.begin(), part.end());
   // Bonds: linear dashpots, no cap.
   for (std::size_t k = 0; k < bonds_.size() && damped_bonds_; ++k) {
     const Bond& b = bonds_[k];
@@ -163,11 +105,7 @@ void DemSystem::correct_dashpots(double dt) {
   }
   for (int i : dashpot_bodies_)
     for (int d = 0; d < 6; ++d) D[6 * i + d] = dv[6 * i + d] = 0.0;
-  for (int k = 0; k < P; ++k) plane_loads_[k].stress = plane_loads_[k].normal_force / planes_[k].area;
-  for (std::size_t k = 0; k < cylinders_.size(); ++k) {
-    const CylinderWall& c = cylinders_[k];
-    cylinder_loads_[k].stress = cylinder_loads_[k].normal_force / (2.0 * std::numbers::pi * c.radius * c.height);
-  }
+  refresh_wall_stresses();
 }
 
 }  // namespace flexmem::dem

@@ -120,10 +120,10 @@ void DemSystem::pair_rows(int b, double dt, bool update, int owned_end, std::vec
 
 // One wall contact of particle i (normal nrm from the wall to the particle, gap dist < r_i).
 template <bool Track>
-[[gnu::always_inline]] inline void DemSystem::wall_contact(int i, int mat, const Vec3& nrm, double dist,
+[[gnu::always_inline]] inline void DemSystem::wall_contact(int i, int wall, int mat, const Vec3& nrm, double dist,
                                                            const Vec3& vw, double dt, bool update,
                                                            Vec3& sh, double* f, double* t,
-                                                           WallLoad& load, Sums& s) {
+                                                           WallLoad& load, Sums& s, std::vector<DashpotLink>* links) {
   const double ri = p_.radius[i];
   const LinearContactParams& cp = table_[mat * table_size_ + p_.material[i]];
   const double m = p_.mass[i];  // wall: infinite mass, meff = m
@@ -134,6 +134,8 @@ template <bool Track>
   const Vec3 dv(v[0] - vw[0], v[1] - vw[1], v[2] - vw[2]);
   const Vec3 spin(ri * w[0], ri * w[1], ri * w[2]);
   const LinearContactForce c = linear_contact(co, nrm, ri - dist, dv, spin, dt, update, sh);
+  if (links && (co.cn != 0.0 || co.ct != 0.0))
+    links->push_back({i, -1, wall, {nrm[0], nrm[1], nrm[2]}, co.cn, c.slid != 0.0 ? 0.0 : co.ct});
   for (int d = 0; d < 3; ++d) {
     f[d] += c.force[d];
     t[d] -= ri * c.torque_arm[d];
@@ -152,7 +154,8 @@ template <bool Track>
 
 // Walls, gravity and external load of particle i; wall loads go to this block's slots.
 template <bool Track>
-[[gnu::always_inline]] inline void DemSystem::particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s) {
+[[gnu::always_inline]] inline void DemSystem::particle_loads(int i, double dt, bool update, WallLoad* loads, Sums& s,
+                                                             std::vector<DashpotLink>* links) {
   double* fp = p_.force[i].data();
   double* tp = p_.torque[i].data();
   double f[3] = {fp[0], fp[1], fp[2]};
@@ -172,8 +175,8 @@ template <bool Track>
       if (gap < ri) {
         const PlaneWall& pw = planes_[k];
         touch |= bit;
-        wall_contact<Track>(i, pw.material, pw.normal, gap, pw.velocity, dt, update, wall_shear_[k][i], f, t,
-                            loads[k], s);
+        wall_contact<Track>(i, k, pw.material, pw.normal, gap, pw.velocity, dt, update, wall_shear_[k][i], f, t,
+                            loads[k], s, links);
         continue;
       }
     } else {
@@ -186,7 +189,7 @@ template <bool Track>
         touch |= bit;
         const Vec3 nrm = -rad / rho;                // from the wall towards the axis
         const Vec3 vw = -cw.radial_velocity * nrm;  // dR/dt moves the surface along e_r
-        wall_contact<Track>(i, cw.material, nrm, gap, vw, dt, update, wall_shear_[k][i], f, t, loads[k], s);
+        wall_contact<Track>(i, k, cw.material, nrm, gap, vw, dt, update, wall_shear_[k][i], f, t, loads[k], s, links);
         continue;
       }
     }
@@ -239,6 +242,8 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick, Ph
     if (static_cast<int>(bulk_links_.size()) < nt) bulk_links_.resize(nt);
     for (auto& l : bulk_links_) l.clear();
     lattice_links_.clear();
+    wall_links_.resize(nb);
+    for (auto& l : wall_links_) l.clear();
   }
   auto owned = [&](int t, int& b0, int& b1) {
     b0 = static_cast<int>(static_cast<long long>(nb) * t / nt);
@@ -282,7 +287,8 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick, Ph
     for (int b = b0; b < b1; ++b) {
       const int i_end = std::min(n, (b + 1) * kBlock);
       for (int i = b * kBlock; i < i_end; ++i) {
-        particle_loads<Track>(i, dt, update, wall_partial_.data() + static_cast<std::size_t>(b) * W, sums_[b]);
+        particle_loads<Track>(i, dt, update, wall_partial_.data() + static_cast<std::size_t>(b) * W, sums_[b],
+                              record_dashpots_ ? &wall_links_[b] : nullptr);
         if (fuse_kick) finish_particle<Track>(i, dt, sums_[b]);
       }
     }
@@ -307,16 +313,18 @@ void DemSystem::evaluate(double dt, bool update, bool zeroed, bool fuse_kick, Ph
       L.contacts += q.contacts;
     }
     const int P = static_cast<int>(planes_.size());
-    if (k < P) {
-      L.stress = L.normal_force / planes_[k].area;
-      plane_loads_[k] = L;
-    } else {
-      const CylinderWall& c = cylinders_[k - P];
-      L.stress = L.normal_force / (2.0 * std::numbers::pi * c.radius * c.height);
-      cylinder_loads_[k - P] = L;
-    }
+    (k < P ? plane_loads_[k] : cylinder_loads_[k - P]) = L;
   }
+  refresh_wall_stresses();
   if (clock) clock->lap(timing_.walls_and_loads);
+}
+
+void DemSystem::refresh_wall_stresses() {
+  for (std::size_t k = 0; k < planes_.size(); ++k) plane_loads_[k].stress = plane_loads_[k].normal_force / planes_[k].area;
+  for (std::size_t k = 0; k < cylinders_.size(); ++k) {
+    const CylinderWall& c = cylinders_[k];
+    cylinder_loads_[k].stress = cylinder_loads_[k].normal_force / (2.0 * std::numbers::pi * c.radius * c.height);
+  }
 }
 
 // Particles owned by one thread that are partners of rows owned by an earlier thread (they
