@@ -23,14 +23,7 @@ import numpy as np
 
 
 def retarget(case, a):
-    current = None
-    lines = case.split('\n')
-    out = []
-    for line in lines:
-        m = re.match(r'^\[(\w+)\]', line)
-        if m:
-            current = m.group(1)
-        out.append((current, line))
+    """The stored case text with the wanted keys set in their sections (added at a section's end when absent)."""
     wanted = {('run', 'timestep_fraction'): repr(a.fraction), ('run', 'dashpots'): f'"{a.dashpots}"'}
     if a.servo_relaxation is not None:
         wanted[('consolidation', 'servo_relaxation')] = repr(a.servo_relaxation)
@@ -38,27 +31,26 @@ def retarget(case, a):
         wanted[('test', 'final_axial_strain')] = repr(a.final_strain)
     if a.snapshots is not None:
         wanted[('output', 'snapshot_strains')] = '[' + ', '.join(a.snapshots.split(',')) + ']'
-    done = set()
-    result = []
-    for section, line in out:
-        for (s, key), value in wanted.items():
-            if s == section and re.match(r'^' + re.escape(key) + r'\s*=', line):
-                line = f'{key} = {value}'
-                done.add((s, key))
-        result.append((section, line))
-    final = []
-    for k, (section, line) in enumerate(result):
-        final.append(line)
-        nxt = result[k + 1][0] if k + 1 < len(result) else None
-        if section is not None and nxt != section:  # last line of a section: add its missing keys
-            for (s, key), value in wanted.items():
-                if s == section and (s, key) not in done:
-                    final.insert(len(final) - (1 if line.strip() == '' else 0), f'{key} = {value}')
-                    done.add((s, key))
-    missing = set(wanted) - done
+    sections = [[None, []]]  # [name, lines], in file order
+    for line in case.split('\n'):
+        m = re.match(r'^\[(\w+)\]', line)
+        if m:
+            sections.append([m.group(1), []])
+        sections[-1][1].append(line)
+    for name, lines in sections:
+        for (section, key), value in wanted.items():
+            if section != name:
+                continue
+            hits = [k for k, line in enumerate(lines) if re.match(r'^' + re.escape(key) + r'\s*=', line)]
+            if hits:
+                lines[hits[0]] = f'{key} = {value}'
+            else:
+                end = len(lines) - (1 if lines and lines[-1].strip() == '' else 0)
+                lines.insert(end, f'{key} = {value}')
+    missing = {section for section, _ in wanted} - {name for name, _ in sections}
     if missing:
         raise SystemExit(f'sections not found in the stored case: {sorted(missing)}')
-    return '\n'.join(final)
+    return '\n'.join(line for _, lines in sections for line in lines)
 
 
 def main():
