@@ -18,6 +18,11 @@ void validate_servo(const Servo& s, const std::string& what) {
   if (!std::isfinite(s.relaxation) || !(s.relaxation > 0.0 && s.relaxation <= 1.0))
     reject(what, "servo.relaxation", s.relaxation, "", "in (0, 1] (stability bound of the gain)");
   require_positive(what, "servo.max_velocity", s.max_velocity, "m/s");
+  const double shortest = 4.0 / s.relaxation;  // critical damping of the proportional-integral loop (walls.hpp)
+  if (!std::isfinite(s.integral_steps) || !(s.integral_steps == 0.0 || s.integral_steps >= shortest))
+    reject(what, "servo.integral_steps", s.integral_steps, "steps",
+           ("0 (proportional only) or >= 4 / servo.relaxation = " + value_text(shortest)).c_str());
+  if (!std::isfinite(s.integral_speed)) reject(what, "servo.integral_speed", s.integral_speed, "m/s", "finite");
 }
 
 }  // namespace
@@ -40,18 +45,17 @@ void validate(const CylinderWall& w, const std::string& what) {
   validate_servo(w.servo, what);
 }
 
-double servo_speed(const Servo& s, const WallLoad& load, double area, double dt) {
+double servo_speed(Servo& s, const WallLoad& load, double area, double dt) {
   const double error = s.target_stress - load.stress;  // > 0: push further into the particles
-  double speed = 0.0;
   const double response = load.stiffness * dt + load.damping;  // N/(m/s): force change per unit speed
-  if (response > 0.0) {
-    // Gain bound: one step removes the fraction `relaxation` of the stress error.
-    const double gain = s.relaxation * area / response;
-    speed = gain * error;
-  } else {
-    speed = error > 0.0 ? s.max_velocity : (error < 0.0 ? -s.max_velocity : 0.0);
+  if (!(response > 0.0)) return error > 0.0 ? s.max_velocity : (error < 0.0 ? -s.max_velocity : 0.0);
+  // Gain bound: one step removes the fraction `relaxation` of the stress error.
+  const double proportional = s.relaxation * area / response * error;
+  if (s.integral_steps > 0.0) {
+    const double integral = s.integral_speed + proportional / s.integral_steps;
+    if (std::abs(proportional + integral) <= s.max_velocity) s.integral_speed = integral;
   }
-  return std::clamp(speed, -s.max_velocity, s.max_velocity);
+  return std::clamp(proportional + s.integral_speed, -s.max_velocity, s.max_velocity);
 }
 
 }  // namespace flexmem::dem

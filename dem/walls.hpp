@@ -11,11 +11,18 @@ namespace flexmem::dem {
 // for stability: a speed v changes the wall force within one step by (sum kn dt + sum cn) v
 // (springs and dashpots of its contacts), so G = relaxation * area / (sum kn dt + sum cn)
 // removes the fraction `relaxation` of the error per step; |speed| <= max_velocity.
+// A wall that must keep moving (a cylinder following a dilating specimen at speed v) then lags
+// by v (sum kn dt + sum cn) / (G area) in stress. An integral term removes that lag: its speed
+// grows by the proportional speed / integral_steps each step and is added to it. For a spring
+// plant the error obeys (z - 1)^2 + relaxation (z - 1) + relaxation / integral_steps = 0, real
+// roots (no overshoot) for integral_steps >= 4 / relaxation, the allowed range.
 struct Servo {
   bool enabled = false;
   double target_stress = 0.0;   // Pa, >= 0
   double relaxation = 0.5;      // -, (0, 1]: fraction of the stress error removed per step (stability bound)
   double max_velocity = 0.1;    // m/s, > 0
+  double integral_steps = 0.0;  // steps: time constant of the integral term; 0 = proportional only, else >= 4 / relaxation
+  double integral_speed = 0.0;  // m/s, the integral term's speed so far (state, kept in checkpoints)
 };
 
 // Walls move by their velocity (or by editing point/radius); after changing a normal, an
@@ -56,7 +63,8 @@ struct WallLoad {
 void validate(const PlaneWall& w, const std::string& what);
 void validate(const CylinderWall& w, const std::string& what);
 
-// Servo speed toward the particles (m/s) for the next step (bounded-gain law above).
-double servo_speed(const Servo& s, const WallLoad& load, double area, double dt);
+// Servo speed toward the particles (m/s) for the next step (bounded-gain law above); advances
+// the integral term (not while the speed limit holds, so it does not wind up).
+double servo_speed(Servo& s, const WallLoad& load, double area, double dt);
 
 }  // namespace flexmem::dem

@@ -86,7 +86,8 @@ dem::Servo servo_from(const double* r, std::int64_t enabled) {
   s.target_stress = r[0], s.relaxation = r[1], s.max_velocity = r[2];
   return s;
 }
-// Walls: `cols` values each (the geometry, then the servo's three) and ints material, enabled, servo enabled.
+// Walls: `cols` values each (the geometry, then the servo's three), ints material, enabled, servo enabled,
+// and the servo's integral term (time constant, speed so far).
 template <class Wall>
 void put_walls(H5File& f, const std::string& path, const std::vector<Wall>& walls, int cols,
                const std::function<void(const Wall&, double*)>& geometry) {
@@ -96,6 +97,9 @@ void put_walls(H5File& f, const std::string& path, const std::vector<Wall>& wall
   });
   put_ints<Wall>(f, path + "/ints", walls, 3, [](const Wall& w, std::int64_t* r) {
     r[0] = w.material, r[1] = w.enabled ? 1 : 0, r[2] = w.servo.enabled ? 1 : 0;
+  });
+  put_rows<Wall>(f, path + "/servo_integral", walls, 2, [](const Wall& w, double* r) {
+    r[0] = w.servo.integral_steps, r[1] = w.servo.integral_speed;
   });
 }
 template <class Wall>
@@ -109,6 +113,12 @@ std::vector<Wall> get_walls(const H5File& f, const std::string& path, std::size_
     w.material = static_cast<int>(i[0]), w.enabled = i[1] != 0;
     walls.push_back(w);
   });
+  if (f.exists(path + "/servo_integral")) {  // absent in state files before the servo's integral term
+    std::size_t rows = 0;
+    const F64 d = get_rows(f, path + "/servo_integral", 2, rows);
+    if (rows != walls.size()) throw Error(f.path() + ": '" + path + "/servo_integral' disagrees in length with the walls");
+    for (std::size_t k = 0; k < rows; ++k) walls[k].servo.integral_steps = d[2 * k], walls[k].servo.integral_speed = d[2 * k + 1];
+  }
   return walls;
 }
 

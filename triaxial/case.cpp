@@ -108,6 +108,10 @@ std::vector<Parameter> make_table() {
   add("walls.cylinder_friction", "-", closed(0, 10), "rigid cylinder-particle friction", [](TriaxialCase& c) { return &c.walls.cylinder_friction; });
   add("walls.damping_ratio", "-", closed_open(0, 1), "critical damping ratio of wall-particle contacts (the servos read the contact force: keep 0)",
       [](TriaxialCase& c) { return &c.walls.damping_ratio; });
+  add("walls.cylinder_servo_integral_steps", "steps", closed(0, 1e9),
+      "time constant of the rigid cylinder servo's integral term in shear, which removes the proportional servo's lag behind "
+      "the expanding specimen (its sigma_3 error grows with the time step); 0 = proportional only, else >= 4 / consolidation.servo_relaxation",
+      [](TriaxialCase& c) { return &c.walls.cylinder_servo_integral_steps; });
   // [consolidation]
   add("consolidation.stress_tolerance", "-", open_closed(0, 0.5), "consolidated when every wall stress is within this relative error of sigma_3",
       [](TriaxialCase& c) { return &c.consolidation.stress_tolerance; });
@@ -401,6 +405,12 @@ void validate_run(const TriaxialCase& c) {
     fail(c, "run.dashpots", "run.dashpots = \"implicit\" with test.boundary = \"fem\": the FEM membrane's sphere-triangle contacts "
                             "keep their dashpots at the half-step velocity, so the larger run.timestep_fraction that implicit dashpots "
                             "allow would not be stable there; use run.dashpots = \"half_step\" with the FEM membrane");
+  }
+  const double integral = c.walls.cylinder_servo_integral_steps, shortest = 4.0 / c.consolidation.servo_relaxation;
+  if (integral != 0.0 && integral < shortest) {
+    fail(c, "walls.cylinder_servo_integral_steps",
+         "walls.cylinder_servo_integral_steps = " + number(integral) + " steps is below 4 / consolidation.servo_relaxation = " +
+             number(shortest) + " steps, where the servo would overshoot and ring; use 0 (proportional only) or at least that");
   }
   if (c.membrane.bending && c.test.boundary != "fem") {
     fail(c, "membrane.bending", "membrane.bending = true with test.boundary = \"" + c.test.boundary +

@@ -104,6 +104,13 @@ TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]")
   CHECK_THAT(error_of("[run]\ndashpots = \"implicit\"\n[test]\nboundary = \"fem\"\n"),
              Catch::Contains("run.dashpots = \"implicit\"") && Catch::Contains("test.boundary = \"fem\""));
   CHECK_THAT(error_of("[run]\ndashpots = \"explicit\"\n"), Catch::Contains("run.dashpots") && Catch::Contains("\"half_step\", \"implicit\""));
+  // The cylinder servo's integral term: real roots need integral_steps >= 4 / relaxation (dem/walls.hpp), 4 / 0.3 = 13.33.
+  CHECK_THAT(error_of("[walls]\ncylinder_servo_integral_steps = 10\n"),
+             Catch::Contains("walls.cylinder_servo_integral_steps = 10") && Catch::Contains("4 / consolidation.servo_relaxation = 13.33"));
+  CHECK(error_of("[walls]\ncylinder_servo_integral_steps = 14\n").empty());
+  CHECK(error_of("[walls]\ncylinder_servo_integral_steps = 0\n").empty());
+  CHECK_THAT(error_of("[walls]\ncylinder_servo_integral_steps = 20\n[consolidation]\nservo_relaxation = 0.1\n"),
+             Catch::Contains("= 40 steps"));
   CHECK_THAT(error_of("[test]\nboundary = \"fem\"\n[membrane]\nbending = 1\n"),
              Catch::Contains("membrane.bending") && Catch::Contains("true or false"));
   // A comparison's template: bending goes to the FEM boundary alone, every boundary's case is checked.

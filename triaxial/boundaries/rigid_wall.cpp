@@ -15,7 +15,14 @@ Installation RigidWall::install() {
 }
 
 // The cylinder servo never stopped; its contact height and the platen areas follow the platens.
-void RigidWall::enter_stage(TriaxialStage) { update_wall_geometry(ctx_.dem, ctx_.cell); }
+// In shear it follows the specimen's radial expansion, with an integral term against the lag.
+void RigidWall::enter_stage(TriaxialStage stage) {
+  update_wall_geometry(ctx_.dem, ctx_.cell);
+  if (stage != TriaxialStage::shear) return;
+  dem::Servo& servo = ctx_.dem.cylinder_wall(ctx_.cell.cylinder).servo;
+  servo.integral_steps = ctx_.c.walls.cylinder_servo_integral_steps;
+  servo.integral_speed = 0.0;
+}
 
 void RigidWall::before_step(TriaxialStage, std::int64_t stage_step) {
   if (stage_step % ctx_.c.consolidation.check_interval == 0) update_wall_geometry(ctx_.dem, ctx_.cell);
