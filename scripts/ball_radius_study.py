@@ -68,6 +68,9 @@ def run_measures(folder, seed, boundary, strains, window):
         "mean_q_measured": window_mean(h["q_measured_Pa"]) * 1e-3,
         "mean_stress_ratio": window_mean(h["sigma1_Pa"] / h["sigma3_measured_Pa"]),
     }
+    rows = (e >= window[0] - 1e-9) & (e <= window[1] + 1e-9)
+    confinement = h["sigma3_measured_Pa"][rows] / h["sigma3_applied_Pa"][rows]  # the history rows inside the window
+    out["sigma3_ratio_lowest"], out["sigma3_ratio_highest"] = confinement.min(), confinement.max()
     if "membrane_axial_force_upper_N" in h:  # histories of earlier versions lack these columns
         up, low = h["membrane_axial_force_upper_N"], h["membrane_axial_force_lower_N"]
         if boundary == "rigid" and np.any(np.isnan(up)) and frictionless_cylinder(run_dir):

@@ -17,7 +17,8 @@ force on the particles over 2 pi R H), of q on that sigma_3 and of the stress ra
 difference in q one of the confinement the membrane delivers, or of the specimen's strength at a given confinement?
 With it the membrane's axial force on each half of the specimen (history columns membrane_axial_force_upper_N /
 _lower_N) and q at mid-height: the platen forces corrected by it, (F_top - upper + F_bottom + lower) / 2 over the lab
-area, minus the applied sigma_3: the axial load the specimen itself carries at mid-height.
+area, minus the applied sigma_3: the axial load the specimen itself carries at mid-height. And per arm the lowest and
+highest measured over applied sigma_3 on any history row in the window (does a servo hold the cell pressure?).
 Markdown tables on stdout.
 """
 import argparse
@@ -83,6 +84,13 @@ def print_confinement(arms, pairs, pct):
         seeds = sorted(set(ra) & set(rb))
         print(f"| {lb} − {la} (paired, seeds {','.join(map(str, seeds))}) | "
               + " | ".join(text([rb[s].get(k, np.nan) - ra[s].get(k, np.nan) for s in seeds], d) for k, _, d in CONFINEMENT) + " |")
+    print()
+    print(f"| arm | measured / applied sigma_3 on the history rows in {pct}: lowest–highest over the seeds |")
+    print("| --- | --- |")
+    for label, (_, runs) in arms.items():
+        low = min(r["sigma3_ratio_lowest"] for r in runs.values())
+        high = max(r["sigma3_ratio_highest"] for r in runs.values())
+        print(f"| {label} | {low:.4f}–{high:.4f} |")
 
 
 def main():

@@ -2,13 +2,15 @@
 """Shear the consolidated specimens of one seed ensemble with other integration keys.
 
     /usr/bin/python3 scripts/shear_numerics_from_consolidated.py SOURCE DEST [--fraction 0.65]
-        [--dashpots implicit] [--servo-relaxation 0.78] [--final-strain 0.16] [--snapshots 0,0.04,0.16]
+        [--dashpots implicit] [--servo-relaxation 0.78] [--servo-integral-steps 0] [--final-strain 0.16]
+        [--snapshots 0,0.04,0.16]
 
 SOURCE is the --out folder of a `flexmem compare --seeds` run; for every SOURCE/seed-<n>/consolidated
 the script copies that folder to DEST/seed-<n>/consolidated and rewrites, in the copy's checkpoint.h5,
 the stored case (/record/case) to the given keys: run.timestep_fraction, run.dashpots, and when given
 consolidation.servo_relaxation (also in the stored cylinder wall's servo, which a continued run keeps),
-test.final_axial_strain and output.snapshot_strains (no stage before the shear reads those two).
+walls.cylinder_servo_integral_steps (the shear stage sets the cylinder's servo from it),
+test.final_axial_strain and output.snapshot_strains (no stage before the shear reads those three).
 `flexmem compare` continues only from a specimen consolidated with the same keys; after this it
 continues from DEST with those keys set by --set, so every seed is sheared from the same specimen as in
 SOURCE: a paired test of the integration keys (docs/time_step.md). The source is never changed.
@@ -27,6 +29,8 @@ def retarget(case, a):
     wanted = {('run', 'timestep_fraction'): repr(a.fraction), ('run', 'dashpots'): f'"{a.dashpots}"'}
     if a.servo_relaxation is not None:
         wanted[('consolidation', 'servo_relaxation')] = repr(a.servo_relaxation)
+    if a.servo_integral_steps is not None:
+        wanted[('walls', 'cylinder_servo_integral_steps')] = repr(a.servo_integral_steps)
     if a.final_strain is not None:
         wanted[('test', 'final_axial_strain')] = repr(a.final_strain)
     if a.snapshots is not None:
@@ -60,6 +64,7 @@ def main():
     p.add_argument('--fraction', type=float, default=0.65)
     p.add_argument('--dashpots', default='implicit', choices=['implicit', 'half_step'])
     p.add_argument('--servo-relaxation', type=float)
+    p.add_argument('--servo-integral-steps', type=float)
     p.add_argument('--final-strain', type=float)
     p.add_argument('--snapshots')
     a = p.parse_args()

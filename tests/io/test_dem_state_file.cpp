@@ -16,7 +16,7 @@ using flexmem::dem::testing::same_bits;
 
 namespace {
 
-// Spheres in a cylinder between two planes (top one servo-controlled), gravity, friction,
+// Spheres in a cylinder between two planes (top one servo-controlled, with an integral term), gravity, friction,
 // damping, local damping, a few bonds, a fixed and a radially fixed particle.
 DemSystem make_case() {
   DemConfig cfg;
@@ -60,6 +60,7 @@ DemSystem make_case() {
   top.servo.enabled = true;
   top.servo.target_stress = 50.0;
   top.servo.max_velocity = 0.05;
+  top.servo.integral_steps = 50.0;
   sys.add_plane_wall(top);
   return sys;
 }
@@ -80,6 +81,7 @@ TEST_CASE("DEM restart from an HDF5 checkpoint is bitwise identical to the unint
   const DemState s = restarted.get_state();
   REQUIRE(!s.contacts.empty());
   REQUIRE(!s.wall_contacts.empty());
+  REQUIRE(s.plane_walls[1].servo.integral_speed != 0.0);  // the servo's integral term is part of the state
   restarted.run(2000, dt);
   CHECK(restarted.step_count() == 4000);
   CHECK(same_bits(ref.particles().position, restarted.particles().position));
