@@ -154,7 +154,11 @@ void TriaxialRun::start_stage(TriaxialStage s) {
   const std::int64_t steps = sys_->step_count() - st_.stage_start;
   if (steps > 0) {
     const std::string shares = dem::describe_step_timing(sys_->step_timing(), stage_step_seconds_);
-    note(std::string("stage ") + stage_name(st_.stage) + ": " + std::to_string(steps) + " steps, " +
+    // A stage carried on from a checkpoint: the builds, wall time and shares below are this process's only.
+    const std::string here = origin_step_ > st_.stage_start
+                                 ? " (" + std::to_string(sys_->step_count() - origin_step_) + " in this process)"
+                                 : std::string();
+    note(std::string("stage ") + stage_name(st_.stage) + ": " + std::to_string(steps) + " steps" + here + ", " +
          std::to_string(sys_->neighbour_builds() - stage_builds_) + " neighbour-list builds, " +
          fmt("%.1f", seconds_since(stage_clock_)) + " s wall" +
          (threads_.automatic() ? " (" + threads_.take_usage() + ")" : std::string()) +

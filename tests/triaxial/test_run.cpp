@@ -141,8 +141,16 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   CHECK(last->porosity > 0.3);
   CHECK(last->porosity < 0.6);
   CHECK(s.final_axial_strain >= c.test.final_axial_strain);
-  // The rigid wall's servo keeps sigma_3 while shearing.
+  // The rigid wall's servo keeps sigma_3 while shearing, on the mean over the shearing rows exactly:
+  // its integral term supplies the speed the cylinder follows the specimen with (dem/walls.hpp).
   CHECK(rec.history.back().wall_stress_lateral == Approx(target).epsilon(0.15));
+  double lateral = 0.0;
+  int shearing = 0;
+  for (const HistoryRow& r : rec.history)
+    if (r.stage == TriaxialStage::shear && r.axial_strain > 0.0) lateral += r.wall_stress_lateral, ++shearing;
+  REQUIRE(shearing > 3);
+  INFO("mean lateral stress " << lateral / shearing);
+  CHECK(lateral / shearing == Approx(target).epsilon(0.005));
   CHECK(rec.history.back().q > 0.0);
   // A frictionless cylinder pushes radially: no axial force on the specimen, q at mid-height is q.
   CHECK(rec.history.back().membrane_axial_force_upper == 0.0);
@@ -205,6 +213,9 @@ TEST_CASE("triaxial run: ball membrane carries the cell pressure, resume is bitw
   CHECK_FALSE(run_triaxial(c, quiet(parts, 4000)).finished);
   CHECK_FALSE(resume_triaxial(parts, quiet(parts, a.steps - 4000 - 3000)).finished);
   check_resumed_run(parts, whole, a);
+  // A stage's note says how many of its steps the process that ended it ran (its wall time's share).
+  CHECK(has_note(read_run(parts), " in this process), "));
+  CHECK_FALSE(has_note(rec, " in this process"));
 
   // Sheared to 0.6 % and finished, then carried on to 1 % (--reuse with the longer case): the same
   // run as the one that went to 1 % at once, row for row and bit for bit.
