@@ -33,7 +33,7 @@ QUANTITIES = [
     ("core_porosity_voronoi", "", "core-region porosity (Voronoi)", 1.0),
     ("barrelling", "", "barrelling: largest radius / mean end radius - 1 (%)", 100.0),
     ("anisotropy_a", "", "anisotropy degree a (Eq. 42)", 1.0),
-    ("q_mid_height", "_Pa", "q at mid-height: platen forces less the boundary's axial push (kPa)", 1e-3),
+    ("q_mid_height", "_Pa", "q at mid-height (kPa)\n(platen forces less the boundary's axial push)", 1e-3),
 ]
 
 
