@@ -12,10 +12,10 @@ namespace flexmem::dem {
 // (springs and dashpots of its contacts), so G = relaxation * area / (sum kn dt + sum cn)
 // removes the fraction `relaxation` of the error per step; |speed| <= max_velocity.
 // A wall that must keep moving (a cylinder following a dilating specimen at speed v) then lags
-// by v (sum kn dt + sum cn) / (G area) in stress. An integral term removes that lag: its speed
-// grows by the proportional speed / integral_steps each step and is added to it. For a spring
-// plant the error obeys (z - 1)^2 + relaxation (z - 1) + relaxation / integral_steps = 0, real
-// roots (no overshoot) for integral_steps >= 4 / relaxation, the allowed range.
+// by v / G = v (sum kn dt + sum cn) / (relaxation area) in stress. An integral term removes that
+// lag: its speed grows by the proportional speed / integral_steps each step and is added to it.
+// For a spring plant the error obeys (z - 1)^2 + relaxation (z - 1) + relaxation / integral_steps
+// = 0, real roots (no overshoot) for integral_steps >= 4 / relaxation, the allowed range.
 struct Servo {
   bool enabled = false;
   double target_stress = 0.0;   // Pa, >= 0
