@@ -56,7 +56,7 @@ struct WallParameters {
   double preparation_platen_friction = -1.0;  // -, in generation and consolidation; -1 = platen_friction
   double cylinder_friction = 0.0;       // -
   double damping_ratio = 0.0;           // -, a wall dashpot makes the servo chase its own velocity
-  double cylinder_servo_integral_steps = 100.0;  // steps, the rigid cylinder's servo in shear; 0 = proportional only
+  double cylinder_servo_integral_steps = 100.0;  // steps, the rigid cylinder's servo in shear (7.5 x the 4 / 0.3 bound; under 1e-3 of a shear stage's steps); 0 = off
 };
 
 struct ConsolidationParameters {
