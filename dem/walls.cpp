@@ -18,7 +18,7 @@ void validate_servo(const Servo& s, const std::string& what) {
   if (!std::isfinite(s.relaxation) || !(s.relaxation > 0.0 && s.relaxation <= 1.0))
     reject(what, "servo.relaxation", s.relaxation, "", "in (0, 1] (stability bound of the gain)");
   require_positive(what, "servo.max_velocity", s.max_velocity, "m/s");
-  const double shortest = 4.0 / s.relaxation;  // critical damping of the proportional-integral loop (walls.hpp)
+  const double shortest = shortest_integral_steps(s.relaxation);
   if (!std::isfinite(s.integral_steps) || !(s.integral_steps == 0.0 || s.integral_steps >= shortest))
     reject(what, "servo.integral_steps", s.integral_steps, "steps",
            ("0 (proportional only) or >= 4 / servo.relaxation = " + value_text(shortest)).c_str());

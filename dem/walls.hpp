@@ -63,6 +63,9 @@ struct WallLoad {
 void validate(const PlaneWall& w, const std::string& what);
 void validate(const CylinderWall& w, const std::string& what);
 
+// The shortest integral time constant with real roots (above), steps.
+inline double shortest_integral_steps(double relaxation) { return 4.0 / relaxation; }
+
 // Servo speed toward the particles (m/s) for the next step (bounded-gain law above); advances
 // the integral term (not while the speed limit holds, so it does not wind up).
 double servo_speed(Servo& s, const WallLoad& load, double area, double dt);

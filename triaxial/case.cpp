@@ -13,6 +13,7 @@
 
 #include "dem/area_term.hpp"
 #include "dem/membrane_stiffness.hpp"
+#include "dem/walls.hpp"
 #include "fem/membrane_law.hpp"
 #include "triaxial/lateral_boundary.hpp"
 #include "core/error.hpp"
@@ -406,7 +407,7 @@ void validate_run(const TriaxialCase& c) {
                             "keep their dashpots at the half-step velocity, so the larger run.timestep_fraction that implicit dashpots "
                             "allow would not be stable there; use run.dashpots = \"half_step\" with the FEM membrane");
   }
-  const double integral = c.walls.cylinder_servo_integral_steps, shortest = 4.0 / c.consolidation.servo_relaxation;
+  const double integral = c.walls.cylinder_servo_integral_steps, shortest = dem::shortest_integral_steps(c.consolidation.servo_relaxation);
   if (integral != 0.0 && integral < shortest) {
     fail(c, "walls.cylinder_servo_integral_steps",
          "walls.cylinder_servo_integral_steps = " + number(integral) + " steps is below 4 / consolidation.servo_relaxation = " +

@@ -125,7 +125,7 @@ TEST_CASE("servo following a moving packing: the proportional law's lag, none wi
         response += (load.stiffness * box_dt + load.damping) / samples;
       }
       const double lag = v * response / (0.2 * box_L * box_L);  // Pa, the proportional law's
-      REQUIRE(lag > 0.02 * box_target);  // large enough to tell apart from zero (2.9 % here)
+      REQUIRE(lag > 0.02 * box_target);  // large enough to tell apart from zero (703.5 Pa, 3.5 % here)
       CHECK(sys.plane_wall(box_top).velocity.z() == Approx(v).epsilon(0.02));  // it follows
       if (integral_steps == 0.0) {
         CHECK(error == Approx(lag).epsilon(0.05));

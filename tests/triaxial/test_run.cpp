@@ -141,7 +141,7 @@ TEST_CASE("triaxial run: rigid boundary, consolidation reaches sigma_3 on all wa
   CHECK(last->porosity > 0.3);
   CHECK(last->porosity < 0.6);
   CHECK(s.final_axial_strain >= c.test.final_axial_strain);
-  // The rigid wall's servo keeps sigma_3 while shearing, on the mean over the shearing rows exactly:
+  // The rigid wall's servo keeps sigma_3 while shearing, on the mean over the shearing rows within 0.5 %:
   // its integral term supplies the speed the cylinder follows the specimen with (dem/walls.hpp).
   CHECK(rec.history.back().wall_stress_lateral == Approx(target).epsilon(0.15));
   double lateral = 0.0;
