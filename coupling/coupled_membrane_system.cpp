@@ -14,13 +14,22 @@ CoupledMembraneSystem::CoupledMembraneSystem(dem::DemSystem& dem, fem::ExplicitM
     : dem_(dem), membrane_(membrane), contacts_(contacts) {
   // The contributor runs after the drift of a step, and also when the DEM re-evaluates forces
   // without stepping (first step, rebuilt lists): then shear springs must not advance.
-  registration_ = dem_.add_force_contributor("membrane contacts", [this](dem::Particles& p, double) {
-    const bool after_drift = dem_.step_count() != steps_before_;
-    for (auto& f : membrane_.external_force()) f.setZero();
-    contacts_.apply(p, membrane_, after_drift ? dt_ : 0.0);
-    contact_reactions_ = membrane_.external_force();
-    if (loads_) loads_(membrane_);
-  });
+  // With implicit dashpots the contacts' dashpots join the engine's sweep (membrane_contact_dashpots.cpp).
+  dem::ContributorDashpots dashpots{[this]() -> const std::vector<dem::ParticleDashpot>& { return contacts_.dashpots(); },
+                                    [this](double h, const std::vector<double>& dv, dem::Particles& p) {
+                                      contacts_.correct_dashpots(h, dv, p, membrane_, contact_reactions_);
+                                    }};
+  registration_ = dem_.add_force_contributor(
+      "membrane contacts",
+      [this](dem::Particles& p, double) {
+        const bool after_drift = dem_.step_count() != steps_before_;
+        for (auto& f : membrane_.external_force()) f.setZero();
+        contacts_.set_record_dashpots(dem_.config().implicit_dashpots);
+        contacts_.apply(p, membrane_, after_drift ? dt_ : 0.0);
+        contact_reactions_ = membrane_.external_force();
+        if (loads_) loads_(membrane_);
+      },
+      0, {}, std::move(dashpots));
   // Registered second with the same order: called right after the contacts (their reactions are
   // the nodes' external forces); its own name shows the elements' share of the step time.
   element_registration_ = dem_.add_force_contributor("membrane elements", [this](dem::Particles&, double) {

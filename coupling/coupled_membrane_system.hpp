@@ -2,7 +2,8 @@
 // One time loop for the DEM particles and the FEM membrane nodes, with the same step:
 //   membrane half kick + drift; DEM half kick + drift; forces (the DEM force contributor
 //   "membrane contacts" adds the sphere-membrane contacts to both sides, then the membrane
-//   loads and its internal forces); DEM and membrane second half kicks.
+//   loads and its internal forces); with implicit dashpots, the contacts' dashpots corrected in
+//   the DEM's sweep (coupling/membrane_contact_dashpots.cpp); DEM and membrane second half kicks.
 // The stable step is the smallest of the DEM estimate, the membrane elements' estimate and
 // the sphere-membrane contact estimate.
 #include <cstdint>

@@ -196,7 +196,11 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
         const Eigen::Vector3d force(f.force[0], f.force[1], f.force[2]);
         p.force[i] += force;
         p.torque[i] -= p.radius[i] * Eigen::Vector3d(f.torque_arm[0], f.torque_arm[1], f.torque_arm[2]);
-        w.reactions.push_back({c.triangle, node_reactions(c.barycentric, force), c.barycentric, f.normal_force});
+        dem::ParticleDashpot dashpot;
+        if (record_dashpots_) {  // a sliding or frictionless contact keeps its tangential force
+          dashpot = {i, {c.normal[0], c.normal[1], c.normal[2]}, coeffs.cn, f.slid != 0.0 ? 0.0 : coeffs.ct};
+        }
+        w.reactions.push_back({c.triangle, node_reactions(c.barycentric, force), c.barycentric, f.normal_force, dashpot});
         ++particle_contacts_[i];
         next.push_back({c.point, shear});
       }
@@ -205,8 +209,14 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
   }
   stats_.contacts = 0;
   stats_.normal_force_sum = 0.0;
+  dashpots_.clear();
+  dashpot_nodes_.clear();
   for (int t = 0; t < nt; ++t)  // threads hold consecutive particle ranges: particle order
     for (const Reaction& r : work_[t].reactions) {
+      if (record_dashpots_ && (r.dashpot.cn != 0.0 || r.dashpot.ct != 0.0)) {
+        dashpots_.push_back(r.dashpot);
+        dashpot_nodes_.push_back({r.triangle, r.barycentric});
+      }
       const auto& tri = triangles_[r.triangle];
       for (int k = 0; k < 3; ++k) {
         reactions[tri[k]] += r.node_force[k];

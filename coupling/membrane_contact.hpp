@@ -11,6 +11,7 @@
 #include "coupling/sphere_triangle_contact.hpp"
 #include "coupling/triangle_bins.hpp"
 #include "dem/contact_linear.hpp"
+#include "dem/force_contributors.hpp"
 #include "dem/particles.hpp"
 #include "fem/explicit_membrane.hpp"
 
@@ -53,6 +54,15 @@ class MembraneContacts {
   const std::vector<int>& particle_contacts() const { return particle_contacts_; }
   const std::vector<double>& node_contact_weight() const { return node_weight_; }
 
+  // Implicit dashpots (dem/system_dashpots.cpp): with recording on, apply() keeps every damped
+  // contact in particle order; correct_dashpots (coupling/membrane_contact_dashpots.cpp) then
+  // takes the particles' velocity change of the engine's sweep, solves the nodes' own, and adds
+  // -C dv to the particles, to the nodes' forces (membrane.force()) and to `reactions`.
+  void set_record_dashpots(bool on) { record_dashpots_ = on; }
+  const std::vector<dem::ParticleDashpot>& dashpots() const { return dashpots_; }
+  void correct_dashpots(double h, const std::vector<double>& particle_dv, dem::Particles& particles,
+                        fem::ExplicitMembrane& membrane, std::vector<Eigen::Vector3d>& reactions);
+
   MembraneContactState state() const;
   void set_state(const MembraneContactState& state);  // rebuilds the bins where they were built
 
@@ -76,6 +86,7 @@ class MembraneContacts {
     std::array<Eigen::Vector3d, 3> node_force;
     Eigen::Vector3d barycentric;
     double normal_force;
+    dem::ParticleDashpot dashpot;  // filled while recording
   };
   struct Work {  // per thread scratch of apply()
     std::vector<int> candidates;
@@ -96,6 +107,14 @@ class MembraneContacts {
   std::vector<Eigen::Vector3d> centroid_;  // per triangle, at the list build
   std::vector<double> bound_;              // m, centroid-to-vertex radius at the list build
   double node_drift_ = 0.0;                // m, largest node displacement since the list build
+  bool record_dashpots_ = false;
+  std::vector<dem::ParticleDashpot> dashpots_;  // recorded: the particle side, in particle order
+  struct DashpotNodes {
+    int triangle;
+    Eigen::Vector3d barycentric;
+  };
+  std::vector<DashpotNodes> dashpot_nodes_;  // and each one's triangle
+  std::vector<Eigen::Vector3d> node_diag_, node_dv_;  // scratch of correct_dashpots
 };
 
 }  // namespace flexmem::coupling

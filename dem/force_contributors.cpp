@@ -36,9 +36,11 @@ bool ForceRegistration::active() const {
 }
 
 ForceRegistration ForceContributors::add(std::string name, ForceContributor contributor, int order,
-                                         ContributorStiffness stiffness) {
+                                         ContributorStiffness stiffness, ContributorDashpots dashpots) {
   if (name.empty()) throw Error("force contributor: the name must not be empty");
   if (!contributor) throw Error("force contributor '" + name + "': the function is empty");
+  if (static_cast<bool>(dashpots.links) != static_cast<bool>(dashpots.correct))
+    throw Error("force contributor '" + name + "': its dashpots need both functions (links and correct)");
   if (calling_) throw Error("force contributor '" + name + "': cannot register from inside a contributor");
   for (const Entry& e : entries_)
     if (e.name == name) throw Error("force contributor '" + name + "' is already registered");
@@ -47,7 +49,7 @@ ForceRegistration ForceContributors::add(std::string name, ForceContributor cont
   // After every entry of a lower or equal order: equal orders keep registration order.
   const auto at =
       std::upper_bound(entries_.begin(), entries_.end(), order, [](int o, const Entry& e) { return o < e.order; });
-  entries_.insert(at, Entry{std::move(name), order, id, std::move(contributor), std::move(stiffness), false});
+  entries_.insert(at, Entry{std::move(name), order, id, std::move(contributor), std::move(stiffness), std::move(dashpots), false});
   return ForceRegistration(weak_from_this(), id);
 }
 
@@ -89,6 +91,13 @@ void ForceContributors::add_stiffness(const Particles& p, std::vector<double>& s
 
 bool ForceContributors::any_stiffness() const {
   return std::any_of(entries_.begin(), entries_.end(), [](const Entry& e) { return !e.removed && e.stiffness; });
+}
+
+std::vector<const ContributorDashpots*> ForceContributors::dashpots() const {
+  std::vector<const ContributorDashpots*> out;
+  for (const Entry& e : entries_)
+    if (!e.removed && e.dashpots) out.push_back(&e.dashpots);
+  return out;
 }
 
 std::vector<std::string> ForceContributors::names() const {

@@ -26,6 +26,24 @@ using ForceContributor = std::function<void(Particles& p, double time)>;
 // form dt = sqrt(2 m / K) (what a spring of that stiffness to a fixed point would give).
 using ContributorStiffness = std::function<void(const Particles& p, std::vector<double>& stiffness)>;
 
+// A dashpot between particle `particle` and a body the engine does not integrate (a FEM membrane
+// node set), as the contributor's last evaluation left it: unit normal n towards the particle,
+// coefficients cn, ct (N s/m; ct = 0 for a sliding or frictionless contact).
+struct ParticleDashpot {
+  int particle = 0;
+  double n[3] = {0.0, 0.0, 0.0};
+  double cn = 0.0, ct = 0.0;
+};
+// Optional, for DemConfig::implicit_dashpots (dem/system_dashpots.cpp): the contributor's dashpots
+// join the engine's Jacobi sweep. `links` gives them (they add to the particles' diagonal);
+// `correct` gets h = dt / 2 and every particle's velocity change dv (6 per particle: translation,
+// then rotation; 0 off the linked bodies), solves its own bodies' dv and adds -C dv to both sides.
+struct ContributorDashpots {
+  std::function<const std::vector<ParticleDashpot>&()> links;
+  std::function<void(double h, const std::vector<double>& dv, Particles& p)> correct;
+  explicit operator bool() const { return links && correct; }
+};
+
 class ForceContributors;
 
 // Move-only: exactly one owner removes the contributor.
@@ -55,7 +73,7 @@ class ForceContributors : public std::enable_shared_from_this<ForceContributors>
   // an empty name, a taken name, an empty function, or a call from inside a contributor.
   // `stiffness` may be empty (the contributor adds nothing to the time-step estimate).
   [[nodiscard]] ForceRegistration add(std::string name, ForceContributor contributor, int order,
-                                      ContributorStiffness stiffness = {});
+                                      ContributorStiffness stiffness = {}, ContributorDashpots dashpots = {});
   // Calls every contributor in order; one removed meanwhile is skipped. With `timed`, each call's
   // wall time is added to that contributor's share (timing()).
   void call(Particles& p, double time, bool timed = false);
@@ -64,6 +82,8 @@ class ForceContributors : public std::enable_shared_from_this<ForceContributors>
   // Adds every registered contributor's stiffness (ContributorStiffness) to `stiffness`.
   void add_stiffness(const Particles& p, std::vector<double>& stiffness) const;
   bool any_stiffness() const;
+  // The registered contributors' dashpots (ContributorDashpots), in call order.
+  std::vector<const ContributorDashpots*> dashpots() const;
   bool empty() const { return entries_.empty(); }
   std::vector<std::string> names() const;  // in call order
 
@@ -75,6 +95,7 @@ class ForceContributors : public std::enable_shared_from_this<ForceContributors>
     std::uint64_t id = 0;  // registration sequence: ties in order keep it
     ForceContributor contributor;
     ContributorStiffness stiffness;  // may be empty
+    ContributorDashpots dashpots;    // may be empty
     bool removed = false;  // removed during call(): skipped, erased when the call ends
     double seconds = 0.0;  // wall time of the timed calls
   };

@@ -107,8 +107,10 @@ class DemSystem {
   // With none registered and no bonds, damping and the second half kick stay fused into the
   // force sweep. `stiffness` (optional) puts the contributor's stiffness into critical_time_step();
   // it counts from the registration on, a removed one until the next neighbour-list build.
+  // `dashpots` (optional) puts the contributor's dashpots into the implicit correction.
   [[nodiscard]] ForceRegistration add_force_contributor(std::string name, ForceContributor contributor, int order = 0,
-                                                        ContributorStiffness stiffness = {});
+                                                        ContributorStiffness stiffness = {},
+                                                        ContributorDashpots dashpots = {});
   std::vector<std::string> force_contributor_names() const;  // in call order
 
   // ---- access

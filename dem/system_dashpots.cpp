@@ -7,12 +7,14 @@
 // the half-step onset): dv = h (M + h D)^-1 F with D the diagonal of C, and every dashpot then adds
 // -C dv to the forces, which the second half kick and the next step's first one use. Sliding and
 // frictionless contacts keep their tangential force (their shear dashpot is inside the Coulomb cap,
-// not linear). The sweeps run in a fixed order on one thread, so the result does not depend on the
-// thread count.
+// not linear). A force contributor's dashpots to bodies outside the engine (the FEM membrane's
+// contacts, ContributorDashpots) join the same sweep. The sweeps run in a fixed order on one
+// thread, so the result does not depend on the thread count.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "dem/dashpot_law.hpp"
 #include "dem/system.hpp"
 #include "dem/system_kernels.hpp"
 
@@ -38,7 +40,13 @@ void DemSystem::correct_dashpots(double dt) {
     const Vec3 nrm = (x[b.i] - x[b.j]).normalized();
     links.push_back({b.i, b.j, -1, {nrm[0], nrm[1], nrm[2]}, c.cn, c.cs});
   }
-  if (links.empty()) return;
+  // Dashpots to bodies outside the engine: they add to the particles' diagonal here, and their
+  // owner applies them once the particles' dv is known.
+  const std::vector<const ContributorDashpots*> outside =
+      contributors_ ? contributors_->dashpots() : std::vector<const ContributorDashpots*>{};
+  std::size_t outside_links = 0;
+  for (const ContributorDashpots* c : outside) outside_links += c->links().size();
+  if (links.empty() && outside_links == 0) return;
 
   // D, the diagonal of C: a dashpot c on n . dv adds c n_d^2 to translation dof d; the shear
   // dashpot on the slip (1 - n n^T) dv - (r w) x n adds c (1 - n_d^2) to it and c r^2 (1 - n_d^2)
@@ -63,6 +71,9 @@ void DemSystem::correct_dashpots(double dt) {
     add_diag(l.i, l);
     if (l.j >= 0) add_diag(l.j, l);
   }
+  for (const ContributorDashpots* c : outside)
+    for (const ParticleDashpot& d : c->links())
+      add_diag(d.particle, DashpotLink{d.particle, -1, -1, {d.n[0], d.n[1], d.n[2]}, d.cn, d.ct});
   // One Jacobi sweep: dv = h (M + h D)^-1 F per dof; a body with a fixed dof keeps its velocity.
   for (int i : dashpot_bodies_) {
     if (p_.fixity[i] != 0) continue;
@@ -71,6 +82,7 @@ void DemSystem::correct_dashpots(double dt) {
     const double hw[6] = {hm, hm, hm, hi, hi, hi};
     for (int d = 0; d < 6; ++d) dv[6 * i + d] = hw[d] * load[d] / (1.0 + hw[d] * D[6 * i + d]);
   }
+  for (const ContributorDashpots* c : outside) c->correct(h, dashpot_dv_, p_);
   // Every dashpot adds -C dv: its law applied to the velocity change.
   for (const DashpotLink& l : links) {
     const int i = l.i, j = l.j;
@@ -80,14 +92,8 @@ void DemSystem::correct_dashpots(double dt) {
       rel[d] = dv[6 * i + d] - (j >= 0 ? dv[6 * j + d] : 0.0);
       spin[d] = ri * dv[6 * i + 3 + d] + (j >= 0 ? rj * dv[6 * j + 3 + d] : 0.0);
     }
-    const double* nn = l.n;
-    const double vn = rel[0] * nn[0] + rel[1] * nn[1] + rel[2] * nn[2];
-    const double t[3] = {rel[0] - vn * nn[0] - (spin[1] * nn[2] - spin[2] * nn[1]),
-                         rel[1] - vn * nn[1] - (spin[2] * nn[0] - spin[0] * nn[2]),
-                         rel[2] - vn * nn[2] - (spin[0] * nn[1] - spin[1] * nn[0])};
-    const double g[3] = {-l.ct * t[0], -l.ct * t[1], -l.ct * t[2]};  // tangential force on i
-    const double f[3] = {-l.cn * vn * nn[0] + g[0], -l.cn * vn * nn[1] + g[1], -l.cn * vn * nn[2] + g[2]};
-    const double a[3] = {nn[1] * g[2] - nn[2] * g[1], nn[2] * g[0] - nn[0] * g[2], nn[0] * g[1] - nn[1] * g[0]};
+    double f[3], a[3], normal;
+    dashpot_force(l.n, l.cn, l.ct, rel, spin, f, a, normal);
     for (int d = 0; d < 3; ++d) {
       p_.force[i][d] += f[d];
       p_.torque[i][d] -= ri * a[d];
@@ -100,7 +106,7 @@ void DemSystem::correct_dashpots(double dt) {
     } else {
       WallLoad& load = l.wall < P ? plane_loads_[l.wall] : cylinder_loads_[l.wall - P];
       for (int d = 0; d < 3; ++d) load.force[d] -= f[d];
-      load.normal_force -= l.cn * vn;
+      load.normal_force += normal;
     }
   }
   for (int i : dashpot_bodies_)

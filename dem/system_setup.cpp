@@ -161,10 +161,11 @@ int DemSystem::add_cylinder_wall(const CylinderWall& w) {
 }
 
 ForceRegistration DemSystem::add_force_contributor(std::string name, ForceContributor contributor, int order,
-                                                   ContributorStiffness stiffness) {
+                                                   ContributorStiffness stiffness, ContributorDashpots dashpots) {
   if (!contributors_) contributors_ = std::make_shared<ForceContributors>();
   const bool stiff = static_cast<bool>(stiffness);
-  ForceRegistration r = contributors_->add(std::move(name), std::move(contributor), order, std::move(stiffness));
+  ForceRegistration r = contributors_->add(std::move(name), std::move(contributor), order, std::move(stiffness),
+                                              std::move(dashpots));
   if (stiff && list_valid_) dt_critical_ = estimate_critical_time_step();  // counts from now, not from the next build
   return r;
 }

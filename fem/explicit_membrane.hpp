@@ -84,6 +84,8 @@ class ExplicitMembrane {
   const std::vector<Eigen::Vector3d>& velocities() const { return v_; }
   std::vector<Eigen::Vector3d>& velocities() { return v_; }
   const std::vector<Eigen::Vector3d>& force() const { return f_; }
+  // For a correction after compute_forces (the contacts' implicit dashpots); end_step reads it.
+  std::vector<Eigen::Vector3d>& force() { return f_; }
   // Loads applied by the caller (contacts, pressure): cleared by begin_step.
   std::vector<Eigen::Vector3d>& external_force() { return external_; }
   const std::vector<double>& masses() const { return m_; }

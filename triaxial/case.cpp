@@ -402,11 +402,6 @@ void validate_run(const TriaxialCase& c) {
     fail(c, "membrane.area_term", "membrane.area_term = \"on\" with test.boundary = \"" + c.test.boundary +
                                       "\": only the ball membrane takes an area term; use \"auto\" or \"off\"");
   }
-  if (c.run.dashpots == "implicit" && c.test.boundary == "fem") {
-    fail(c, "run.dashpots", "run.dashpots = \"implicit\" with test.boundary = \"fem\": the FEM membrane's sphere-triangle contacts "
-                            "keep their dashpots at the half-step velocity, so the larger run.timestep_fraction that implicit dashpots "
-                            "allow would not be stable there; use run.dashpots = \"half_step\" with the FEM membrane");
-  }
   const double integral = c.walls.cylinder_servo_integral_steps, shortest = dem::shortest_integral_steps(c.consolidation.servo_relaxation);
   if (integral != 0.0 && integral < shortest) {
     fail(c, "walls.cylinder_servo_integral_steps",

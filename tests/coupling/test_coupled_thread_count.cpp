@@ -1,5 +1,6 @@
 // The coupled FEM membrane gives the same bits on one and on two threads: spheres pressed
-// into an SVK membrane (element forces and sphere-triangle contacts both threaded).
+// into an SVK membrane (element forces and sphere-triangle contacts both threaded), with the
+// contact dashpots at the half step and implicit.
 #include <catch2/catch.hpp>
 
 #include <cstring>
@@ -61,7 +62,11 @@ struct Coupled {
 }  // namespace
 
 TEST_CASE("coupled FEM membrane: 1 and 2 threads give the same bits", "[coupling][determinism]") {
+  const bool implicit = GENERATE(false, true);  // dashpots at the half step, and in the implicit sweep
+  INFO("implicit dashpots: " << implicit);
   Coupled one(1), two(2);
+  one.spheres.sys.set_implicit_dashpots(implicit);
+  two.spheres.sys.set_implicit_dashpots(implicit);
   REQUIRE(two.membrane.triangles().size() > 2048);  // above the serial threshold of the element loop
   const double dt = 0.3 * one.system.critical_time_step();
   one.system.step(dt);

@@ -81,6 +81,10 @@ TEST_CASE("a taken name throws naming it and replaces nothing", "[dem][contribut
                     Catch::Contains("'membrane contacts' is already registered"));
   CHECK_THROWS_WITH(sys.add_force_contributor("", constant(f)), Catch::Contains("name"));
   CHECK_THROWS_WITH(sys.add_force_contributor("empty", ForceContributor{}), Catch::Contains("empty"));
+  ContributorDashpots half;  // links without the correction: refused, naming both functions
+  half.links = []() -> const std::vector<ParticleDashpot>& { static const std::vector<ParticleDashpot> none; return none; };
+  CHECK_THROWS_WITH(sys.add_force_contributor("half dashpots", constant(f), 0, {}, half),
+                    Catch::Contains("'half dashpots'") && Catch::Contains("links and correct"));
   sys.run(10, dt);
   CHECK(sys.particles().velocity[0].x() == Approx(f.x() * 10 * dt / sphere_mass(radius, rho)).epsilon(1e-12));
   first.reset();  // the name is free again

@@ -97,12 +97,10 @@ TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]")
   CHECK_THAT(error_of("[membrane]\nbending = true\n"),
              Catch::Contains("membrane.bending = true") && Catch::Contains("test.boundary = \"ball\"") && Catch::Contains("only the FEM membrane"));
   CHECK_THAT(error_of("[test]\nboundary = \"rigid\"\n[membrane]\nbending = true\n"), Catch::Contains("membrane.bending"));
-  // Implicit dashpots for the DEM contacts of the ball membrane and the rigid wall; the FEM
-  // membrane's contacts have none, so that pair is refused naming both keys.
+  // Implicit dashpots with every boundary: the FEM membrane's contacts join the sweep too.
   CHECK(error_of("[run]\ndashpots = \"implicit\"\n").empty());
   CHECK(error_of("[run]\ndashpots = \"implicit\"\n[test]\nboundary = \"rigid\"\n").empty());
-  CHECK_THAT(error_of("[run]\ndashpots = \"implicit\"\n[test]\nboundary = \"fem\"\n"),
-             Catch::Contains("run.dashpots = \"implicit\"") && Catch::Contains("test.boundary = \"fem\""));
+  CHECK(error_of("[run]\ndashpots = \"implicit\"\n[test]\nboundary = \"fem\"\n").empty());  // its contacts join the sweep
   CHECK_THAT(error_of("[run]\ndashpots = \"explicit\"\n"), Catch::Contains("run.dashpots") && Catch::Contains("\"half_step\", \"implicit\""));
   // The cylinder servo's integral term: real roots need integral_steps >= 4 / relaxation (dem/walls.hpp), 4 / 0.3 = 13.33.
   CHECK_THAT(error_of("[walls]\ncylinder_servo_integral_steps = 10\n"),

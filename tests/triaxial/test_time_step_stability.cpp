@@ -14,12 +14,14 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <vector>
 
+#include "coupling/coupled_membrane_system.hpp"
 #include "dem/membrane_stiffness.hpp"
 #include "fem/dkt.hpp"
 #include "fem/explicit_membrane.hpp"
@@ -328,6 +330,74 @@ bool membrane_energy_grows(const meshes::SurfaceMesh& mesh, const fem::ExplicitM
   return false;
 }
 
+// ---- spheres on the FEM membrane (sphere-triangle contacts), in the coupled loop
+// Four spheres of the T1 specimen (r 3.5 mm, rho 2650, contacts kn 2e6 N/m, frictionless,
+// damping ratio 0.5 as membrane.contact_*) between a top plane wall and a flat patch of the T1
+// latex (E 1.25 MPa, nu 0.2, t 0.3 mm, node spacing 3.5 mm, the edge held, pre-stretched 2 %),
+// each pressed 1e-9 m into both. The nodes' masses are scaled as the triaxial scales them (a node
+// held by three contact springs keeps the spheres' own step, 5 % margin); loads equal to the first
+// contact reactions, opposite, hold the membrane, so the start is in equilibrium, and small random
+// velocities on spheres and nodes are the perturbation. The contact forces stay small against the
+// tension (2e-3 N on 3.5 mm against 9 N/m): larger dead loads on the tilting triangles would make
+// the patch buckle, an instability of the set-up at any step.
+bool fem_contact_grows(bool implicit, double f) {
+  const double r = 3.5e-3, delta = 1e-9, a = 3.5e-3, stretch = 0.02;
+  const meshes::SurfaceMesh mesh = flexmem::testing::flat_lattice(9, 9, a);
+  meshes::SurfaceMesh reference = mesh;  // pre-stretched: the tension gives the nodes their out-of-plane stiffness
+  for (Vec3& x : reference.nodes) x /= 1.0 + stretch;
+  DemConfig config;
+  config.implicit_dashpots = implicit;
+  config.threads = 1;
+  DemSystem dem(config);
+  const int mat = dem.add_material({2650.0, 1.0, 0.0});
+  LinearContactParams law = elastic_law(2e6);
+  law.normal_damping_ratio = 0.5;
+  dem.set_contact(mat, mat, law);
+  const Vec3 spots[4] = {{9.1e-3, 7.3e-3, 0}, {17.4e-3, 7.9e-3, 0}, {8.6e-3, 15.8e-3, 0}, {17.9e-3, 15.1e-3, 0}};
+  for (const Vec3& s : spots) dem.add_particle(s + Vec3(0, 0, r - delta), r, mat);
+  PlaneWall top;
+  top.material = mat;
+  top.normal = -Vec3::UnitZ();
+  top.point = Vec3(0, 0, 2 * (r - delta));
+  dem.add_plane_wall(top);
+  const double dt_spheres = dem.critical_time_step();
+  fem::ExplicitMembraneParams params;
+  params.material = {1.25e6, 0.2, 3e-4};
+  params.density = 1000.0;
+  const fem::ExplicitMembrane unscaled(reference, params);
+  const double lightest = *std::min_element(unscaled.masses().begin(), unscaled.masses().end());
+  params.mass_scaling = std::max(1.0, 1.05 * dt_spheres * dt_spheres * 3.0 * 2e6 / (2.0 * lightest));
+  fem::ExplicitMembrane membrane(reference, params);
+  membrane.positions() = mesh.nodes;
+  for (int j = 0; j < 9; ++j)
+    for (int i = 0; i < 9; ++i)
+      if (i == 0 || j == 0 || i == 8 || j == 8) membrane.prescribe_velocity(j * 9 + i, Vec3::Zero());
+  coupling::MembraneContactParams contact;
+  contact.law = law;
+  contact.skin = 2e-4;
+  coupling::MembraneContacts contacts(mesh, contact, r);
+  coupling::CoupledMembraneSystem coupled(dem, membrane, contacts);
+  std::vector<Vec3> hold;
+  coupled.set_membrane_loads([&](fem::ExplicitMembrane& m) {
+    if (hold.empty()) hold = m.external_force();  // the first reactions, held from then on
+    for (std::size_t k = 0; k < hold.size(); ++k) m.external_force()[k] -= hold[k];
+  });
+  const double dt = f * coupled.critical_time_step();
+  coupled.step(1e-30);  // evaluates the first forces (the loads take their reactions), moves nothing
+  REQUIRE(contacts.stats().contacts >= 4);
+  perturb(dem, 1e-13 * std::sqrt(2e6 / dem.particles().mass[0]));  // amplitude ~1e-4 x overlap
+  for (std::size_t k = 0; k < membrane.velocities().size(); ++k)
+    if (!membrane.is_prescribed(static_cast<int>(k), 2))
+      membrane.velocities()[k] = 1e-13 * std::sqrt(2e6 / dem.particles().mass[0]) * Vec3(noise(3 * k), noise(3 * k + 1), noise(3 * k + 2));
+  auto kinetic = [&] { return dem.kinetic_energy() + membrane.kinetic_energy(); };
+  const double e0 = kinetic();
+  for (int k = 0; k < 4000; ++k) {
+    coupled.step(dt);
+    if (!(kinetic() < 1e4 * e0)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 TEST_CASE("stability: one sphere between two walls, damped, against the closed form", "[triaxial][time_step][stability]") {
@@ -392,6 +462,19 @@ TEST_CASE("stability: implicit dashpots on the damped columns (spheres, membrane
     WARN((q == &spheres ? "two spheres" : "membrane ball on a particle") << " between walls, damping ratio 0.5: onset "
          << half_step << " with dashpots at the half-step velocity, " << implicit << " implicit (linear analysis " << linear << ")");
   }
+}
+
+TEST_CASE("stability: spheres pressed into the FEM membrane, dashpots at the half step and implicit",
+          "[triaxial][time_step][stability]") {
+  // The sphere-triangle contacts' dashpots sit between a sphere and nodes far lighter than it:
+  // at the half-step velocity they cap the step like the other damped contacts; implicit, they
+  // join the sweep (coupling/membrane_contact_dashpots.cpp) and must allow the 0.65 of the docs.
+  const double half_step = onset([](double f) { return fem_contact_grows(false, f); }, 0.05, 1.0);
+  const double implicit = onset([](double f) { return fem_contact_grows(true, f); }, 0.05, 1.0);
+  CHECK(default_fraction() * margin < half_step);
+  CHECK(0.65 * margin < implicit);
+  WARN("spheres on the FEM membrane, damping ratio 0.5: onset " << half_step << " with dashpots at the half-step velocity, "
+                                                                  << implicit << " implicit, x the coupled estimate");
 }
 
 TEST_CASE("stability: membrane bonds (pair and hexagonal patch), against the closed form and M^-1 K",
