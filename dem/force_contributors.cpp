@@ -93,11 +93,10 @@ bool ForceContributors::any_stiffness() const {
   return std::any_of(entries_.begin(), entries_.end(), [](const Entry& e) { return !e.removed && e.stiffness; });
 }
 
-std::vector<const ContributorDashpots*> ForceContributors::dashpots() const {
-  std::vector<const ContributorDashpots*> out;
+void ForceContributors::dashpots(std::vector<const ContributorDashpots*>& out) const {
+  out.clear();
   for (const Entry& e : entries_)
     if (!e.removed && e.dashpots) out.push_back(&e.dashpots);
-  return out;
 }
 
 std::vector<std::string> ForceContributors::names() const {

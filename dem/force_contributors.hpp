@@ -82,8 +82,9 @@ class ForceContributors : public std::enable_shared_from_this<ForceContributors>
   // Adds every registered contributor's stiffness (ContributorStiffness) to `stiffness`.
   void add_stiffness(const Particles& p, std::vector<double>& stiffness) const;
   bool any_stiffness() const;
-  // The registered contributors' dashpots (ContributorDashpots), in call order.
-  std::vector<const ContributorDashpots*> dashpots() const;
+  // The registered contributors' dashpots (ContributorDashpots), in call order, into `out`
+  // (cleared first; the caller keeps it, so a step allocates nothing).
+  void dashpots(std::vector<const ContributorDashpots*>& out) const;
   bool empty() const { return entries_.empty(); }
   std::vector<std::string> names() const;  // in call order
 

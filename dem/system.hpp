@@ -304,6 +304,7 @@ class DemSystem {
   std::vector<DashpotLink> lattice_links_;
   std::vector<DashpotLink> dashpot_links_;
   std::vector<double> dashpot_diag_, dashpot_dv_;  // 6 per body, zero outside the linked bodies
+  std::vector<const ContributorDashpots*> outside_dashpots_;  // the contributors' (ContributorDashpots), this step
   std::vector<int> dashpot_bodies_;                 // the linked bodies of this correction
 
   double time_ = 0.0;

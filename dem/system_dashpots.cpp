@@ -42,8 +42,9 @@ void DemSystem::correct_dashpots(double dt) {
   }
   // Dashpots to bodies outside the engine: they add to the particles' diagonal here, and their
   // owner applies them once the particles' dv is known.
-  const std::vector<const ContributorDashpots*> outside =
-      contributors_ ? contributors_->dashpots() : std::vector<const ContributorDashpots*>{};
+  std::vector<const ContributorDashpots*>& outside = outside_dashpots_;
+  outside.clear();
+  if (contributors_) contributors_->dashpots(outside);
   std::size_t outside_links = 0;
   for (const ContributorDashpots* c : outside) outside_links += c->links().size();
   if (links.empty() && outside_links == 0) return;
