@@ -126,7 +126,7 @@ py::list key_table() {
     d["key"] = p.key;
     d["unit"] = p.unit;
     d["doc"] = p.doc;
-    TriaxialCase defaults = triaxial::default_triaxial_case();
+    TriaxialCase defaults;  // every key's default (case.hpp), as cases/README.md lists them
     const ValueRef ref = p.ref(defaults);
     d["default"] = std::visit([](auto* v) { return py::cast(*v); }, ref);
     if (std::holds_alternative<double*>(ref) || std::holds_alternative<std::int64_t*>(ref) ||

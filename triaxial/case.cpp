@@ -54,14 +54,14 @@ std::vector<Parameter> make_table() {
   add("run.name", "", {}, "label of the run, written to the outputs", [](TriaxialCase& c) { return &c.run.name; });
   add("run.seed", "-", closed(0, 9.0e15), "random seed of the specimen generation (same seed, same result)",
       [](TriaxialCase& c) { return &c.run.seed; });
-  add("run.timestep_fraction", "-", open_closed(0, 1), "time step as a fraction of the critical estimate (used when run.timestep = 0)",
+  add("run.timestep_fraction", "-", closed(0, 1), "time step as a fraction of the critical estimate (used when run.timestep = 0); 0 = the default of run.dashpots: 0.65 implicit, 0.25 half_step",
       [](TriaxialCase& c) { return &c.run.timestep_fraction; });
   add("run.timestep", "s", closed(0, 1), "fixed time step; 0 = automatic; an error if above the stable limit",
       [](TriaxialCase& c) { return &c.run.timestep; });
   add("run.threads", "-", closed(0, 1024), "OpenMP threads; 0 = automatic, the fastest of all available, half of them, ..., 1, timed while running (results do not depend on it)",
       [](TriaxialCase& c) { return &c.run.threads; });
-  add("run.dashpots", "", {}, "contact and bond dashpots read at the half-step velocity (as LAMMPS), or implicit: corrected towards the end-of-step velocity, which lifts the stable step (docs/time_step.md)",
-      [](TriaxialCase& c) { return &c.run.dashpots; }, {"half_step", "implicit"});
+  add("run.dashpots", "", {}, "implicit: contact and bond dashpots corrected towards the end-of-step velocity, which lifts the stable step; half_step: read at the half-step velocity, as LAMMPS (docs/time_step.md)",
+      [](TriaxialCase& c) { return &c.run.dashpots; }, {"implicit", "half_step"});
   // [test]
   add("test.boundary", "", {}, "lateral boundary: bonded-ball membrane, FEM membrane on the same mesh, or servo-controlled rigid cylinder",
       [](TriaxialCase& c) { return &c.test.boundary; }, lateral_boundary_names());
@@ -297,7 +297,22 @@ const std::vector<Parameter>& triaxial_parameters() {
   return table;
 }
 
-TriaxialCase default_triaxial_case() { return TriaxialCase{}; }
+TriaxialCase default_triaxial_case() {
+  TriaxialCase c;  // the keys cases/T1.toml sets away from their defaults (Table 1, docs/paper_errata.md)
+  c.run.name = "T1-ball";
+  c.specimen.diameter = 0.0708;
+  c.specimen.height = 0.1381;
+  c.specimen.porosity = 0.40;
+  c.specimen.preparation = "loose";
+  c.membrane.ratio = 35.0;
+  c.membrane.extension = 0.01;
+  return c;
+}
+
+double resolved_timestep_fraction(const RunParameters& run) {
+  if (run.timestep_fraction > 0.0) return run.timestep_fraction;
+  return run.dashpots == "half_step" ? half_step_timestep_fraction : implicit_timestep_fraction;
+}
 
 std::string where(const TriaxialCase& c, const std::string& key) {
   if (const auto set = c.overrides.find(key); set != c.overrides.end()) return "--set " + key + "=" + set->second + ": ";
@@ -601,11 +616,12 @@ toml::table with_base_files(toml::table root, const std::string& source_name, st
 namespace {
 
 // The case as read and overridden, not yet validated.
+// `start` is what the keys the text leaves out take: their defaults, or the built-in case.
 TriaxialCase parse_unchecked(const std::string& toml_text, const std::string& source_name,
-                             const std::vector<CaseOverride>& overrides) {
+                             const std::vector<CaseOverride>& overrides, TriaxialCase start = {}) {
   std::vector<std::string> chain;
   toml::table root = with_base_files(parse_toml(toml_text, source_name), source_name, chain);
-  TriaxialCase c = default_triaxial_case();
+  TriaxialCase c = std::move(start);
   c.source = source_name;
   apply_overrides(root, overrides, c);
   auto line_of = [](const toml::node& n) { return static_cast<int>(n.source().begin.line); };
@@ -651,7 +667,7 @@ TriaxialCase read_triaxial_case(const std::filesystem::path& path, const std::ve
 
 TriaxialCase load_triaxial_case(const std::filesystem::path& path, const std::vector<CaseOverride>& overrides, bool quick,
                                const std::vector<std::string>& compared) {
-  TriaxialCase c = path.empty() ? parse_unchecked("", "", overrides)
+  TriaxialCase c = path.empty() ? parse_unchecked("", "", overrides, default_triaxial_case())
                                 : parse_unchecked(read_text(path, "case file"), path.string(), overrides);
   // --quick derives the history interval and the snapshots from the final strain: check them as it sets them.
   if (quick) c = quick_variant(c);

@@ -19,11 +19,18 @@ namespace flexmem::triaxial {
 struct RunParameters {
   std::string name = "default-T1-ball";
   std::int64_t seed = 1;
-  double timestep_fraction = 0.25;  // of the critical time step
+  double timestep_fraction = 0.0;   // of the critical time step; 0 = the default of `dashpots` (resolved_timestep_fraction)
   double timestep = 0.0;            // s, 0 = automatic
   std::int64_t threads = 0;         // 0 = automatic (triaxial/thread_count.hpp)
-  std::string dashpots = "half_step";  // "half_step" or "implicit" (DemConfig::implicit_dashpots)
+  std::string dashpots = "implicit";  // "implicit" or "half_step" (DemConfig::implicit_dashpots)
 };
+
+// The fraction of the critical time step a run steps at: run.timestep_fraction, or where that is 0
+// the default of its dashpots, each onset of docs/time_step.md over the margin 1.25: implicit
+// 0.841 / 1.25 -> 0.65, at the half step 0.314 / 1.25 -> 0.25.
+inline constexpr double implicit_timestep_fraction = 0.65;
+inline constexpr double half_step_timestep_fraction = 0.25;
+double resolved_timestep_fraction(const RunParameters& run);
 
 struct TestParameters {
   std::string boundary = "ball";        // one of lateral_boundary_names() (lateral_boundary.hpp)
@@ -169,7 +176,10 @@ struct Parameter {
 // Every key, in file order.
 const std::vector<Parameter>& triaxial_parameters();
 
-// The built-in default case (T1, ball membrane, a few hundred particles, coarse membrane).
+// A default-constructed TriaxialCase holds every key's default: what a case file gets for a key it
+// leaves out (the specimen keys those of the former small built-in case, so older files keep their
+// specimens). The built-in case of `flexmem triaxial` with no case file is another: the paper-size
+// T1 with the ball membrane, the same run as cases/T1-ball.toml (a test keeps them equal).
 TriaxialCase default_triaxial_case();
 
 // Reads a case file over the defaults, applies the overrides to its keys (as if edited in the

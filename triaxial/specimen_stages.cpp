@@ -64,7 +64,7 @@ void TriaxialRun::start_fresh() {
   // Generation time step from the smallest placed sphere with a bound of 16 springs per dof.
   const double m = 4.0 / 3.0 * M_PI * std::pow(s.radius_min * st_.growth_scale, 3) * s.density;
   const double k = std::max(s.normal_stiffness, s.shear_stiffness) * 16.0;
-  st_.dt = case_.run.timestep_fraction * std::min(std::sqrt(2.0 * m / k), std::sqrt(0.8 * m / (16.0 * std::max(s.shear_stiffness, 1e-300))));
+  st_.dt = resolved_timestep_fraction(case_.run) * std::min(std::sqrt(2.0 * m / k), std::sqrt(0.8 * m / (16.0 * std::max(s.shear_stiffness, 1e-300))));
   if (case_.run.timestep > 0.0) st_.dt = case_.run.timestep;
   st_.stage = TriaxialStage::generate;
   st_.stage_start = 0;

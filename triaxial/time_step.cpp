@@ -39,7 +39,7 @@ void TriaxialRun::choose_time_step(const std::string& why) {
     }
     st_.dt = case_.run.timestep;
   } else {
-    st_.dt = case_.run.timestep_fraction * critical;
+    st_.dt = resolved_timestep_fraction(case_.run) * critical;
   }
   note("time step " + fmt("%.4g", st_.dt) + " s = " + fmt("%.3g", st_.dt / critical) + " x critical estimate " +
        fmt("%.4g", critical) + " s (" + why + ")");
@@ -53,7 +53,7 @@ void TriaxialRun::guard_time_step() {
     throw Error(where(case_, "run.timestep") + "run.timestep = " + fmt("%.6g", st_.dt) + " s is above the stable limit: " + fmt("%.2g", guard_margin) + " x the critical estimate " +
                 fmt("%.6g", critical) + " s at step " + std::to_string(sys_->step_count()) + "; use a smaller value or 0 (automatic)");
   }
-  st_.dt = std::min(case_.run.timestep_fraction, guard_refit) * critical;
+  st_.dt = std::min(resolved_timestep_fraction(case_.run), guard_refit) * critical;
   note("time step lowered to " + fmt("%.4g", st_.dt) + " s at step " + std::to_string(sys_->step_count()) + " (critical estimate " +
        fmt("%.4g", critical) + " s)");
 }

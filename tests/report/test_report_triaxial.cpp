@@ -92,10 +92,13 @@ TEST_CASE("report triaxial chapter: two seeds give the bands, tables and paired 
   const MeanError peak = rigid->of(&flexmem::triaxial::ShearMeasures::peak_q);
   CHECK(peak.n == 2);
   CHECK(peak.mean == Approx(0.5 * (pr1 + pr2)).epsilon(1e-8));
-  CHECK(peak.standard_error == Approx(0.5 * std::abs(pr1 - pr2)).epsilon(1e-8).margin(1e-6));
+  // history.csv prints q to 10 significant digits (5e-6 Pa at ~50 kPa): a half difference of two values read
+  // back is good to 5e-6 Pa.
+  const double printed = 1e-5;
+  CHECK(peak.standard_error == Approx(0.5 * std::abs(pr1 - pr2)).epsilon(1e-8).margin(printed));
   const MeanError d = paired(*ball, *rigid, [](const auto& a, const auto& b) { return a.peak_q - b.peak_q; });
-  CHECK(d.mean == Approx(0.5 * ((pb1 - pr1) + (pb2 - pr2))).epsilon(1e-8).margin(1e-6));
-  CHECK(d.standard_error == Approx(0.5 * std::abs((pb1 - pr1) - (pb2 - pr2))).epsilon(1e-8).margin(1e-6));
+  CHECK(d.mean == Approx(0.5 * ((pb1 - pr1) + (pb2 - pr2))).epsilon(1e-8).margin(printed));
+  CHECK(d.standard_error == Approx(0.5 * std::abs((pb1 - pr1) - (pb2 - pr2))).epsilon(1e-8).margin(printed));
 
   // Every figure is there and names the command and the commit.
   CHECK(html.find("figure missing") == std::string::npos);

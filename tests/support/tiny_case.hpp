@@ -12,7 +12,7 @@ namespace flexmem::testing {
 
 // ~260 spheres and ~600 membrane balls, sheared to 1 %: a few seconds.
 inline triaxial::TriaxialCase tiny_case(const std::string& boundary) {
-  triaxial::TriaxialCase c = triaxial::default_triaxial_case();
+  triaxial::TriaxialCase c;  // the keys' defaults (the former small built-in case: dense, R/r 20)
   c.run.name = "tiny-" + boundary;
   c.run.threads = 1;
   c.test.boundary = boundary;

@@ -37,19 +37,36 @@ TEST_CASE("triaxial case: defaults are valid and round-trip through TOML", "[tri
   CHECK(to_toml(back) == text);
   // Every key is written, so every key gets a line number on reading back.
   CHECK(back.lines.size() == triaxial_parameters().size());
-  // Built-in default: a few hundred particles (generation cylinder volume x solid fraction / particle volume).
+  // Built-in default: the paper-size T1 specimen (Table 1: 70.8 x 138.1 mm), generation cylinder
+  // volume x solid fraction / particle volume: 5.437e-4 m^3 x 0.60 / 1.833e-7 m^3 = 1780 spheres.
   const double volume = M_PI * 0.25 * d.specimen.diameter * d.specimen.diameter * d.specimen.height;
   const double r3 = (std::pow(4e-3, 4) - std::pow(3e-3, 4)) / (4 * 1e-3);  // E[r^3] for r uniform in [3, 4] mm
-  CHECK(resolved_particle_count(d.specimen) == std::llround(0.58 * volume / (4.0 / 3.0 * M_PI * r3)));
-  CHECK(resolved_particle_count(d.specimen) > 200);
-  CHECK(resolved_particle_count(d.specimen) < 600);
+  CHECK(resolved_particle_count(d.specimen) == std::llround(0.60 * volume / (4.0 / 3.0 * M_PI * r3)));
+  CHECK(resolved_particle_count(d.specimen) == Approx(1780).margin(2));
   CHECK(d.test.boundary == "ball");
   CHECK(d.test.confining_stress == 50e3);
+  // Implicit dashpots at the fraction their stability onset allows (docs/time_step.md); half step at 0.25.
+  CHECK(d.run.dashpots == "implicit");
+  CHECK(resolved_timestep_fraction(d.run) == 0.65);
+  RunParameters half = d.run;
+  half.dashpots = "half_step";
+  CHECK(resolved_timestep_fraction(half) == 0.25);
+  half.timestep_fraction = 0.2;  // a fraction given is used as given
+  CHECK(resolved_timestep_fraction(half) == 0.2);
 }
 
-TEST_CASE("triaxial case: the shipped default.toml is the built-in case", "[triaxial_case]") {
+TEST_CASE("triaxial case: the shipped default.toml is the built-in case, and T1-ball.toml the same run", "[triaxial_case]") {
   const TriaxialCase file = read_triaxial_case(FLEXMEM_SOURCE_DIR "/cases/default.toml");
   CHECK(to_toml(file) == to_toml(default_triaxial_case()));
+  CHECK(to_toml(read_triaxial_case(FLEXMEM_SOURCE_DIR "/cases/T1-ball.toml")) == to_toml(default_triaxial_case()));
+  // small.toml: the former built-in case, ~420 spheres, R/r 20, dense, dashpots at the half step at 0.25.
+  const TriaxialCase small = read_triaxial_case(FLEXMEM_SOURCE_DIR "/cases/small.toml");
+  CHECK(small.run.name == "default-T1-ball");
+  CHECK(small.specimen.diameter == 0.044);
+  CHECK(small.specimen.preparation == "dense");
+  CHECK(small.membrane.ratio == 20.0);
+  CHECK(small.run.dashpots == "half_step");
+  CHECK(resolved_timestep_fraction(small.run) == 0.25);
 }
 
 TEST_CASE("triaxial case: unknown keys and sections name the key and the line", "[triaxial_case]") {
@@ -101,7 +118,7 @@ TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]")
   CHECK(error_of("[run]\ndashpots = \"implicit\"\n").empty());
   CHECK(error_of("[run]\ndashpots = \"implicit\"\n[test]\nboundary = \"rigid\"\n").empty());
   CHECK(error_of("[run]\ndashpots = \"implicit\"\n[test]\nboundary = \"fem\"\n").empty());  // its contacts join the sweep
-  CHECK_THAT(error_of("[run]\ndashpots = \"explicit\"\n"), Catch::Contains("run.dashpots") && Catch::Contains("\"half_step\", \"implicit\""));
+  CHECK_THAT(error_of("[run]\ndashpots = \"explicit\"\n"), Catch::Contains("run.dashpots") && Catch::Contains("\"implicit\", \"half_step\""));
   // The cylinder servo's integral term: real roots need integral_steps >= 4 / relaxation (dem/walls.hpp), 4 / 0.3 = 13.33.
   CHECK_THAT(error_of("[walls]\ncylinder_servo_integral_steps = 10\n"),
              Catch::Contains("walls.cylinder_servo_integral_steps = 10") && Catch::Contains("4 / consolidation.servo_relaxation = 13.33"));
@@ -133,7 +150,7 @@ TEST_CASE("triaxial case: inconsistent physics and geometry", "[triaxial_case]")
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("specimen.height") && Catch::Contains("overlap"));
   e = error_of("[specimen]\nradius_min = 5e-3\n");
   CHECK_THAT(e, Catch::Contains("radius_min") && Catch::Contains("radius_max"));
-  e = error_of("[specimen]\nparticle_count = 2000\n");  // far denser than any sphere packing in the small cylinder
+  e = error_of("[specimen]\nparticle_count = 5000\n");  // 5000 x 1.83e-7 m^3 of spheres in a 5.44e-4 m^3 cylinder: solid fraction 1.7
   CHECK_THAT(e, Catch::Contains("case.toml:2:") && Catch::Contains("porosity"));
 }
 
@@ -177,7 +194,7 @@ TEST_CASE("triaxial case: a base file gives the keys a file does not set, errors
   CHECK(g.membrane.thickness == 1.0e-3);     // child.toml replaces base.toml's 0.6e-3
   CHECK(g.membrane.poisson == 0.3);          // the rest of base.toml's [membrane] stays
   CHECK(g.run.name == "g");
-  CHECK(g.specimen.diameter == default_triaxial_case().specimen.diameter);  // set nowhere: the default
+  CHECK(g.specimen.diameter == TriaxialCase{}.specimen.diameter);  // set nowhere: the key's default
   CHECK(g.lines.at("test.confining_stress").file == (dir / "base.toml").string());
   CHECK(g.lines.at("test.confining_stress").line == 2);
   // A bad value in the base is reported at the base file's line, also when read through the child.

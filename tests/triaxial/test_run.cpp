@@ -292,7 +292,8 @@ TEST_CASE("triaxial run: ball membrane at nu = 0.49 (area term) carries the cell
 }
 
 TEST_CASE("triaxial run: FEM membrane carries the cell pressure, resume is bitwise", "[triaxial_run]") {
-  const TriaxialCase c = tiny_case("fem");
+  TriaxialCase c = tiny_case("fem");
+  c.settle.max_steps = 8000;  // its release converges after 6200 steps with implicit dashpots (4900 at the half step)
   const auto whole = fresh_dir("triaxial-fem-whole");
   const TriaxialSummary a = run_triaxial(c, quiet(whole));
   REQUIRE(a.finished);

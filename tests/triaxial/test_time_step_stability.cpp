@@ -43,7 +43,15 @@ namespace {
 // only at neighbour-list builds.
 constexpr double margin = 1.25;
 
-double default_fraction() { return triaxial::RunParameters{}.timestep_fraction; }
+// The default fraction of each dashpot scheme (run.timestep_fraction = 0): a damped onset is checked
+// against its own scheme's, an undamped one (no dashpots to read) against the larger of the two.
+double default_fraction(const std::string& dashpots) {
+  triaxial::RunParameters run;
+  run.dashpots = dashpots;
+  return triaxial::resolved_timestep_fraction(run);
+}
+double half_step_fraction() { return default_fraction("half_step"); }
+double undamped_fraction() { return std::max(default_fraction("half_step"), default_fraction("implicit")); }
 
 // Deterministic pseudo-random numbers in [-1, 1] (no std:: distributions: they differ between
 // standard libraries).
@@ -408,7 +416,7 @@ TEST_CASE("stability: one sphere between two walls, damped, against the closed f
   q.one = true, q.kt = 0.0, q.beta = 0.5;
   const double f = column_onset(q, 0.1);
   CHECK(f == Approx(std::sqrt(2.0) * damped_factor(0.5 * std::sqrt(2.0))).epsilon(0.01));
-  CHECK(default_fraction() * margin < f);
+  CHECK(half_step_fraction() * margin < f);
   WARN("one sphere between walls, damping ratio 0.5: onset " << f << " x the estimate");
 }
 
@@ -423,7 +431,7 @@ TEST_CASE("stability: particle contacts with rotation (two spheres between walls
   q.beta = 0.5;
   const double f1 = column_onset(q, 0.05);
   CHECK(f1 < f0);
-  CHECK(default_fraction() * margin < f1);
+  CHECK(half_step_fraction() * margin < f1);
   WARN("two spheres between walls: onset undamped " << f0 << " (2 / omega_max = " << column_limit(q) << "), damping ratio 0.5 " << f1
                                                       << " x the estimate");
 }
@@ -438,7 +446,7 @@ TEST_CASE("stability: membrane ball - particle contact, against M^-1 K, and damp
   q.beta = 0.5;
   const double f1 = column_onset(q, 0.05);
   CHECK(f1 < f0);
-  CHECK(default_fraction() * margin < f1);
+  CHECK(half_step_fraction() * margin < f1);
   WARN("membrane ball on a particle: onset undamped " << f0 << " (2 / omega_max = " << column_limit(q) << "), damping ratio 0.5 "
                                                        << f1 << " x the estimate");
 }
@@ -459,6 +467,7 @@ TEST_CASE("stability: implicit dashpots on the damped columns (spheres, membrane
     const double linear = column_scheme_onset(*q, 0.05);
     CHECK(implicit == Approx(linear).epsilon(0.02));
     CHECK(implicit > 1.5 * half_step);
+    CHECK(default_fraction("implicit") * margin < implicit);
     WARN((q == &spheres ? "two spheres" : "membrane ball on a particle") << " between walls, damping ratio 0.5: onset "
          << half_step << " with dashpots at the half-step velocity, " << implicit << " implicit (linear analysis " << linear << ")");
   }
@@ -468,11 +477,11 @@ TEST_CASE("stability: spheres pressed into the FEM membrane, dashpots at the hal
           "[triaxial][time_step][stability]") {
   // The sphere-triangle contacts' dashpots sit between a sphere and nodes far lighter than it:
   // at the half-step velocity they cap the step like the other damped contacts; implicit, they
-  // join the sweep (coupling/membrane_contact_dashpots.cpp) and must allow the 0.65 of the docs.
+  // join the sweep (coupling/membrane_contact_dashpots.cpp) and must allow the implicit default (0.65).
   const double half_step = onset([](double f) { return fem_contact_grows(false, f); }, 0.05, 1.0);
   const double implicit = onset([](double f) { return fem_contact_grows(true, f); }, 0.05, 1.0);
-  CHECK(default_fraction() * margin < half_step);
-  CHECK(0.65 * margin < implicit);
+  CHECK(half_step_fraction() * margin < half_step);
+  CHECK(default_fraction("implicit") * margin < implicit);
   WARN("spheres on the FEM membrane, damping ratio 0.5: onset " << half_step << " with dashpots at the half-step velocity, "
                                                                   << implicit << " implicit, x the coupled estimate");
 }
@@ -487,7 +496,7 @@ TEST_CASE("stability: membrane bonds (pair and hexagonal patch), against the clo
   const double f0 = column_onset(q, 0.2);
   // omega^2 = kn (2 / m) along the bond, 3.5 ks (2 / m) for the shear spring with the spins
   CHECK(f0 == Approx(std::min(1.0, bonded_pair_closed_form(q))).epsilon(0.01));
-  CHECK(default_fraction() * margin < f0);
+  CHECK(undamped_fraction() * margin < f0);
   // Hexagon of six balls around a seventh, bonded along the triangulation's 12 edges (touching,
   // spacing 2 r): the onset against 2 / omega_max of the assembled bond stiffness.
   const double r = 1e-3, m = sphere_mass(r, 2000.0);
@@ -510,7 +519,7 @@ TEST_CASE("stability: membrane bonds (pair and hexagonal patch), against the clo
   const double exact = 2.0 / omega_max(std::vector<double>(7, m), std::vector<double>(7, 0.4 * m * r * r), std::vector<double>(7, r), links);
   const double f1 = onset([&](double f) { return dem_grows({patch}, f); }, 0.2, 1.0);
   CHECK(f1 == Approx(std::min(1.0, exact / estimate)).epsilon(0.01));
-  CHECK(default_fraction() * margin < f1);
+  CHECK(undamped_fraction() * margin < f1);
   WARN("bonded pair onset: " << f0 << ", hexagonal patch " << f1 << " (2 / omega_max = " << exact / estimate << ") x the estimate");
 }
 
@@ -527,7 +536,7 @@ TEST_CASE("stability: contact lattice with rotation inside walls, against M^-1 K
   // default must stay below the measured onset.
   const double f1 = onset([&](double f) { return dem_grows({[] { return cubic_block(3, 0.5); }}, f); }, 0.05, 1.0);
   CHECK(f1 < f0);
-  CHECK(default_fraction() * margin < f1);
+  CHECK(half_step_fraction() * margin < f1);
   WARN("cubic block onset: undamped " << f0 << " (2 / omega_max = " << exact / estimate << "), damping ratio 0.5 " << f1
                                       << " x the estimate");
 }
@@ -556,6 +565,7 @@ TEST_CASE("stability: implicit dashpots lift the damped onset of the contact lat
   const double implicit_linear = scheme_onset(M, K, C, estimate, true, 0.05, 1.0);
   CHECK(implicit == Approx(implicit_linear).epsilon(0.02));
   CHECK(implicit > 2.5 * half_step);
+  CHECK(default_fraction("implicit") * margin < implicit);  // 0.65 x 1.25 = 0.8125 below the one-sweep onset
   WARN("cubic block, damping ratio 0.5: onset with dashpots at the half-step velocity "
        << half_step << " (linear analysis " << half_step_linear << "), implicit dashpots " << implicit
        << " (linear analysis " << implicit_linear << ") x the estimate");
@@ -593,7 +603,7 @@ TEST_CASE("stability: FEM membrane (SVK triangles, lumped mass), against M^-1 K"
   const double exact = 2.0 / std::sqrt(lambda) / mem.critical_time_step();
   const double f0 = onset(grows, 0.2, 3.0);
   CHECK(f0 == Approx(exact).epsilon(0.01));
-  CHECK(default_fraction() * margin < f0);
+  CHECK(undamped_fraction() * margin < f0);
   WARN("SVK membrane onset: " << f0 << " (2 / omega_max = " << exact << ") x the estimate");
 }
 
@@ -653,7 +663,7 @@ TEST_CASE("stability: FEM membrane with DKT bending (nodal rotations, rotary ine
     const double svk_step = fem::ExplicitMembrane(mesh, membrane_only).critical_time_step();
     const double f0 = onset(grows, 0.2, 3.0);
     CHECK(f0 == Approx(exact).epsilon(0.01));
-    CHECK(default_fraction() * margin < f0);
+    CHECK(undamped_fraction() * margin < f0);
     if (thickness < 1e-3) {
       CHECK(mem.critical_time_step() == svk_step);  // bending does not cut the step
     } else {
