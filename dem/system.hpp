@@ -6,6 +6,7 @@
 //   1. v += dt/2 F/m, w += dt/2 T/I (free dofs), fixed dofs take their prescribed velocity;
 //      x += dt v; walls move (prescribed velocity or servo speed of the previous step)
 //   2. neighbour list rebuilt if some particle moved more than skin/2 since the last build
+//      (less the radius growth since then, radii_changed)
 //      (bodies searched by material: neighbour_grid.hpp; bonds are streamed, never searched);
 //      the pairs with a body of a bonded lattice (the ball membrane) go to a list of their own
 //      (system_lattice.cpp), the bulk list keeps the other bodies' pairs
@@ -19,7 +20,8 @@
 // Throws flexmem::Error on a non-finite position (naming the particle and the step; the
 // state is left as computed) and on dt above the critical estimate.
 // Changing radius, mass, material, a wall normal/axis or adding particles through the
-// accessors needs invalidate_neighbours() (the add_* calls do it themselves).
+// accessors needs invalidate_neighbours() (the add_* calls do it themselves); radii and masses
+// alone, radii_changed().
 //
 // Sources: system_setup.cpp (constructors, materials, contact table, particles, bonds, walls),
 // system_neighbours.cpp (bond exclusions, list build, critical step estimate),
@@ -95,6 +97,11 @@ class DemSystem {
   int add_cylinder_wall(const CylinderWall& w);         // validated; returns cylinder id
   // Call after moving particles or changing radii/masses/materials through particles().
   void invalidate_neighbours() { list_valid_ = false; }
+  // Call after changing radii and masses (not positions) through particles(), as a growing
+  // specimen does: the list is kept while the largest radius growth plus the largest
+  // displacement since its build stays below skin / 2 (no pair or wall it lacks can touch), and
+  // the constants that depend on the masses (dashpots, the step estimate) are refreshed.
+  void radii_changed();
 
   // ---- force contributors (force_contributors.hpp)
   // Called at every force evaluation after pair contacts, walls, gravity, external loads and
@@ -173,6 +180,7 @@ class DemSystem {
   };
   int working_threads() const;
   void build_list_from(const std::vector<Vec3>& reference);
+  void refresh_mass_constants();  // per body and per entry: what the masses set, with the list as it is
   void rebuild_exclusions();
   std::vector<int> used_materials() const;
   double estimate_critical_time_step() const;
@@ -242,6 +250,8 @@ class DemSystem {
   std::vector<Vec3> shear_;                  // per list entry
   std::vector<Vec3> reference_;              // positions at the last build
   std::vector<double> inv_mass_, inv_inertia_, gravity_mass_;  // refreshed at each build
+  std::vector<double> radius_built_;          // radii at the last build
+  double growth_ = 0.0;                       // m, the largest radius growth since the last build
   bool any_local_damping_ = false;
   double skin_ = 0.0;
   bool list_valid_ = false;

@@ -57,33 +57,10 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
       for (int q = fresh.row_start[i]; q < fresh.row_start[i + 1]; ++q)
         if (const Vec3* old = pair_shear(i, fresh.partner[q])) shear[q] = *old;
   split_lattice_pairs(fresh, shear);
-  // Per-particle constants of the sweeps (masses only change with an invalidated list).
-  inv_mass_.resize(n);
-  inv_inertia_.resize(n);
-  gravity_mass_.resize(n);
-  any_local_damping_ = false;
-  for (int i = 0; i < n; ++i) {
-    const Material& mat = materials_[p_.material[i]];
-    inv_mass_[i] = 1.0 / p_.mass[i];
-    inv_inertia_[i] = 1.0 / p_.inertia[i];
-    gravity_mass_[i] = p_.mass[i] / mat.density_scale;
-    any_local_damping_ = any_local_damping_ || mat.local_damping > 0.0;
-  }
   reference_ = ref;
-  // Per-entry coefficients: meff and dashpots do not change while the list lives.
-  auto coeffs_of = [&](int i, int j) {
-    const LinearContactParams& c = contact_params(p_.material[i], p_.material[j]);
-    const double meff = effective_mass(p_.mass[i], p_.mass[j]);
-    return LinearContactCoeffs{c.normal_stiffness, c.shear_stiffness, c.friction,
-                               normal_damping_coefficient(c, meff), shear_damping_coefficient(c, meff)};
-  };
-  coeffs_.resize(list_.pairs());
-  for (int i = 0; i < n; ++i)
-    for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) coeffs_[q] = coeffs_of(i, list_.partner[q]);
-  lattice_.coeffs.resize(lattice_.rows.pairs());
-  for (int j = 0; j + 1 < static_cast<int>(lattice_.rows.row_start.size()); ++j)
-    for (int q = lattice_.rows.row_start[j]; q < lattice_.rows.row_start[j + 1]; ++q)
-      lattice_.coeffs[q] = coeffs_of(lattice_.rows.partner[q], j);
+  radius_built_ = p_.radius;
+  growth_ = 0.0;
+  refresh_mass_constants();
   for (const PlaneWall& w : planes_)
     for (int m : used_materials()) (void)contact_params(w.material, m);
   for (const CylinderWall& w : cylinders_)
@@ -107,9 +84,56 @@ void DemSystem::build_list_from(const std::vector<Vec3>& ref) {
       if (c.radius - (rel - rel.dot(c.axis) * c.axis).norm() < reach) wall_candidates_[i] |= 1u << (P + k);
     }
   }
-  build_bond_stream();
   list_valid_ = true;
   ++builds_;
+  dt_critical_ = estimate_critical_time_step();
+}
+
+// What the masses set, for the list as it is: the sweeps' per-body constants (masses change only
+// with a rebuild or radii_changed()), the dashpots of every list entry and of every bond.
+void DemSystem::refresh_mass_constants() {
+  const int n = p_.size();
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  gravity_mass_.resize(n);
+  any_local_damping_ = false;
+  for (int i = 0; i < n; ++i) {
+    const Material& mat = materials_[p_.material[i]];
+    inv_mass_[i] = 1.0 / p_.mass[i];
+    inv_inertia_[i] = 1.0 / p_.inertia[i];
+    gravity_mass_[i] = p_.mass[i] / mat.density_scale;
+    any_local_damping_ = any_local_damping_ || mat.local_damping > 0.0;
+  }
+  // Per-entry coefficients: meff and the dashpots.
+  auto coeffs_of = [&](int i, int j) {
+    const LinearContactParams& c = contact_params(p_.material[i], p_.material[j]);
+    const double meff = effective_mass(p_.mass[i], p_.mass[j]);
+    return LinearContactCoeffs{c.normal_stiffness, c.shear_stiffness, c.friction,
+                               normal_damping_coefficient(c, meff), shear_damping_coefficient(c, meff)};
+  };
+  coeffs_.resize(list_.pairs());
+  for (int i = 0; i < n; ++i)
+    for (int q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) coeffs_[q] = coeffs_of(i, list_.partner[q]);
+  lattice_.coeffs.resize(lattice_.rows.pairs());
+  for (int j = 0; j + 1 < static_cast<int>(lattice_.rows.row_start.size()); ++j)
+    for (int q = lattice_.rows.row_start[j]; q < lattice_.rows.row_start[j + 1]; ++q)
+      lattice_.coeffs[q] = coeffs_of(lattice_.rows.partner[q], j);
+  build_bond_stream();
+}
+
+void DemSystem::radii_changed() {
+  if (!list_valid_) return;
+  double growth = 0.0;
+  for (int i = 0; i < p_.size(); ++i) growth = std::max(growth, p_.radius[i] - radius_built_[i]);
+  forces_current_ = false;
+  // Kept while the growth has used at most half of the skin / 2 that a pair may close; the step
+  // rebuilds once growth + displacement reach skin / 2 (system_step.cpp).
+  if (!(growth <= 0.25 * skin_)) {
+    list_valid_ = false;
+    return;
+  }
+  growth_ = growth;
+  refresh_mass_constants();
   dt_critical_ = estimate_critical_time_step();
 }
 

@@ -83,7 +83,9 @@ void DemSystem::step(double dt) {
   const int nt = working_threads();
   const bool track = config_.track_energy;
   const bool zero = true;
-  const double half_skin2 = 0.25 * skin_ * skin_;
+  // Rebuild once a particle may have closed skin / 2 of a gap: its displacement plus the radius growth.
+  const double reach = 0.5 * skin_ - growth_;
+  const double half_skin2 = growth_ == 0.0 ? 0.25 * skin_ * skin_ : reach * reach;
   std::vector<double> disp(nb, 0.0);
   std::vector<int> bad(nb, std::numeric_limits<int>::max());
   if (track) sums_.assign(nb, Sums{});

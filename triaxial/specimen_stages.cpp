@@ -110,7 +110,11 @@ void TriaxialRun::set_growth(double fraction) {
     p.mass[i] = 4.0 / 3.0 * M_PI * r * r * r * case_.specimen.density;
     p.inertia[i] = 0.4 * p.mass[i] * r * r;
   }
-  sys_->invalidate_neighbours();
+  // Grown in full: a fresh list, from which the next stage's step estimate counts its candidates.
+  if (fraction >= 1.0)
+    sys_->invalidate_neighbours();
+  else
+    sys_->radii_changed();
 }
 
 void TriaxialRun::begin_consolidation() {

@@ -192,3 +192,64 @@ TEST_CASE("no contact between two materials: they pass through each other and a 
   CHECK(r - sys.particles().position[0].z() <= 2.0 * sag * (1 + 1e-6));
   CHECK(sys.pair_contact_count() == 0);
 }
+
+TEST_CASE("growing spheres: radii_changed keeps the list, same bits as a rebuild at every growth", "[dem][neighbours]") {
+  // 512 spheres on a cubic grid (spacing 2.1 mm, r 0.9-1 mm, small random velocities) grow by
+  // 15 % over 2000 steps in updates every 10 steps, as the specimen's generation does, until they
+  // press on each other. One copy rebuilds its list at each update, the other keeps it while
+  // growth + displacement stay below skin / 2. Pairs outside r_i + r_j carry no force, so the
+  // kept list must give the same trajectory to the bit, with fewer builds.
+  auto make = [] {
+    LinearContactParams law = elastic_law(1e5, 5e4, 0.4);
+    law.normal_damping_ratio = 0.3;
+    law.shear_damping_ratio = 0.1;
+    DemConfig cfg;
+    cfg.threads = 1;
+    cfg.track_energy = true;
+    DemSystem sys(cfg);
+    const int m = sys.add_material({2500.0, 1.0, 0.1});
+    sys.set_contact(m, m, law);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int a = 0; a < 8; ++a)
+      for (int b = 0; b < 8; ++b)
+        for (int c = 0; c < 8; ++c)
+          sys.add_particle({2.1e-3 * a, 2.1e-3 * b, 2.1e-3 * c}, 0.9e-3 + 0.1e-3 * u(rng), m,
+                           {0.01 * (u(rng) - 0.5), 0.01 * (u(rng) - 0.5), 0.01 * (u(rng) - 0.5)});
+    return sys;
+  };
+  DemSystem rebuilt = make(), kept = make();
+  const std::vector<double> r0 = rebuilt.particles().radius;
+  auto grow = [&](DemSystem& s, double fraction, bool keep) {
+    Particles& p = s.particles();
+    for (int i = 0; i < p.size(); ++i) {
+      const double r = r0[i] * (1.0 + 0.15 * fraction);
+      p.radius[i] = r;
+      p.mass[i] = 4.0 / 3.0 * M_PI * r * r * r * 2500.0;  // the material's density, scale 1
+      p.inertia[i] = 0.4 * p.mass[i] * r * r;
+    }
+    if (keep)
+      s.radii_changed();
+    else
+      s.invalidate_neighbours();
+  };
+  for (int s = 0; s < 2000; ++s) {
+    if (s % 10 == 0) {
+      grow(rebuilt, s / 2000.0, false);
+      grow(kept, s / 2000.0, true);
+    }
+    rebuilt.step(1e-6);
+    kept.step(1e-6);
+  }
+  REQUIRE(kept.pair_contact_count() > 500);  // the grid is pressed together: most neighbours touch
+  CHECK(rebuilt.neighbour_builds() >= 200);
+  // The growth (0.7 um per update, 140 um in all) uses up skin / 4 (24 um) about every 33
+  // updates: some rebuilds, far fewer than 200.
+  CHECK(kept.neighbour_builds() > 3);
+  CHECK(kept.neighbour_builds() < 40);
+  CHECK(same_bits(rebuilt.particles().position, kept.particles().position));
+  CHECK(same_bits(rebuilt.particles().velocity, kept.particles().velocity));
+  CHECK(same_bits(rebuilt.particles().angular_velocity, kept.particles().angular_velocity));
+  CHECK(rebuilt.energy().dissipated_friction == kept.energy().dissipated_friction);
+  CHECK(rebuilt.energy().dissipated_viscous == kept.energy().dissipated_viscous);
+}
