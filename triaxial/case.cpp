@@ -684,11 +684,16 @@ bool extends_case(const TriaxialCase& stored, const TriaxialCase& wanted) {
     return strains;
   };
   if (up_to_reached(stored.output.snapshot_strains) != up_to_reached(wanted.output.snapshot_strains)) return false;
-  TriaxialCase a = stored, b = wanted;
+  TriaxialCase a = run_identity(stored), b = run_identity(wanted);
   a.test.final_axial_strain = b.test.final_axial_strain;
   a.output.snapshot_strains = b.output.snapshot_strains;
-  a.run.threads = b.run.threads = 0;
   return to_toml(a) == to_toml(b);
+}
+
+TriaxialCase run_identity(TriaxialCase c) {
+  c.run.threads = 0;
+  c.run.timestep_fraction = resolved_timestep_fraction(c.run);
+  return c;
 }
 
 std::string to_toml(const TriaxialCase& c) {

@@ -211,8 +211,13 @@ TriaxialCase boundary_case(const TriaxialCase& c, const std::string& boundary);
 // The case as TOML, every key with its value, unit and doc line: reading it back gives the same case.
 std::string to_toml(const TriaxialCase& c);
 
+// The keys that make two cases the same run: run.threads left out (it changes no result) and
+// run.timestep_fraction resolved (0 and the dashpots' default fraction step alike).
+TriaxialCase run_identity(TriaxialCase c);
+
 // Whether `wanted` is `stored` sheared further: the same case but for a larger test.final_axial_strain,
-// with the same output.snapshot_strains up to the stored final strain (more may follow), run.threads aside.
+// with the same output.snapshot_strains up to the stored final strain (more may follow), compared on
+// their run_identity.
 bool extends_case(const TriaxialCase& stored, const TriaxialCase& wanted);
 
 // The --quick variant: same materials, a specimen of ~150 particles (geometry scaled, radii

@@ -9,8 +9,8 @@
 namespace flexmem::triaxial {
 
 void require_same_case(const std::string& stored_toml, const TriaxialCase& wanted, const std::filesystem::path& dir) {
-  TriaxialCase a = parse_triaxial_case(stored_toml, (dir / checkpoint_file_name).string() + ":/record/case"), b = wanted;
-  a.run.threads = b.run.threads = 0;
+  const TriaxialCase a = run_identity(parse_triaxial_case(stored_toml, (dir / checkpoint_file_name).string() + ":/record/case"));
+  const TriaxialCase b = run_identity(wanted);
   const std::string x = to_toml(a), y = to_toml(b);
   if (x == y) return;
   std::istringstream xs(x), ys(y);

@@ -11,7 +11,7 @@
 namespace flexmem::triaxial {
 
 // Throws flexmem::Error naming `dir` and the first differing key unless `stored_toml` (a run's
-// /record/case) is the case `wanted`, run.threads aside (results do not depend on it).
+// /record/case) is the case `wanted`, compared on their run_identity (case.hpp).
 void require_same_case(const std::string& stored_toml, const TriaxialCase& wanted, const std::filesystem::path& dir);
 
 // The case a run folder's checkpoint was run with.

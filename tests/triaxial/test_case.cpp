@@ -69,6 +69,25 @@ TEST_CASE("triaxial case: the shipped default.toml is the built-in case, and T1-
   CHECK(resolved_timestep_fraction(small.run) == 0.25);
 }
 
+TEST_CASE("triaxial case: a fraction of 0 is the same run as the dashpots' default given by value", "[triaxial_case]") {
+  // 0 means 0.65 with implicit dashpots and 0.25 at the half step: a run made with either value
+  // written out is the same run (--reuse takes it, a longer case extends it); another value is not.
+  TriaxialCase stored = default_triaxial_case();
+  stored.run.timestep_fraction = 0.65;
+  TriaxialCase wanted = default_triaxial_case();
+  wanted.run.threads = 2;
+  CHECK(to_toml(run_identity(stored)) == to_toml(run_identity(wanted)));
+  wanted.test.final_axial_strain = 0.2;
+  CHECK(extends_case(stored, wanted));
+  stored.run.timestep_fraction = 0.6;
+  CHECK_FALSE(extends_case(stored, wanted));
+  stored.run.dashpots = wanted.run.dashpots = "half_step";
+  stored.run.timestep_fraction = 0.25;
+  CHECK(extends_case(stored, wanted));
+  wanted.run.dashpots = "implicit";  // 0 is 0.65 now: another step
+  CHECK_FALSE(extends_case(stored, wanted));
+}
+
 TEST_CASE("triaxial case: unknown keys and sections name the key and the line", "[triaxial_case]") {
   std::string e = error_of("[specimen]\ndiameter = 0.05\nfrction = 0.3\n");
   CHECK_THAT(e, Catch::Contains("case.toml:3:") && Catch::Contains("specimen.frction") && Catch::Contains("friction"));
