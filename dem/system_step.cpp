@@ -84,8 +84,9 @@ void DemSystem::step(double dt) {
   const bool track = config_.track_energy;
   const bool zero = true;
   // Rebuild once a particle may have closed skin / 2 of a gap: its displacement plus the radius growth.
+  // ((0.5 skin)^2 rounds as 0.25 skin^2 did: halving is exact.)
   const double reach = 0.5 * skin_ - growth_;
-  const double half_skin2 = growth_ == 0.0 ? 0.25 * skin_ * skin_ : reach * reach;
+  const double reach2 = reach * reach;
   std::vector<double> disp(nb, 0.0);
   std::vector<int> bad(nb, std::numeric_limits<int>::max());
   if (track) sums_.assign(nb, Sums{});
@@ -120,7 +121,7 @@ void DemSystem::step(double dt) {
     walls_moved = walls_moved || std::abs(planes_[k].normal.dot(planes_[k].point) - plane_built_[k]) > 0.5 * skin_;
   for (std::size_t k = 0; k < cylinders_.size() && list_valid_; ++k)
     walls_moved = walls_moved || std::abs(cylinders_[k].radius - cylinder_built_[k]) > 0.5 * skin_;
-  if (dmax > half_skin2 || !list_valid_ || walls_moved) {
+  if (dmax > reach2 || !list_valid_ || walls_moved) {
     build_list_from(p_.position);
     check_time_step(dt);
   }
