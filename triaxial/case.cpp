@@ -156,6 +156,8 @@ std::vector<Parameter> make_table() {
       [](TriaxialCase& c) { return &c.membrane.contact_friction; });
   add("membrane.contact_damping_ratio", "-", closed_open(0, 1), "critical damping ratio of membrane ball-particle contacts",
       [](TriaxialCase& c) { return &c.membrane.contact_damping_ratio; });
+  add("membrane.self_contact", "", {}, "ball membrane: contact of two non-bonded membrane balls (a fold touching itself): particle = membrane.contact_normal_stiffness and membrane.contact_damping_ratio, frictionless; bond = the bonds' normal stiffness, undamped (the paper's linear contact-bond model: at sigma_3 = 100 kPa a particle pushes a ball through the layer above it, docs/membrane_self_contact.md)",
+      [](TriaxialCase& c) { return &c.membrane.self_contact; }, {"particle", "bond"});
   add("membrane.pressure_interval", "steps", closed(1, 1e6), "steps between recomputing the Eq. 27 pressure forces (follower load)",
       [](TriaxialCase& c) { return &c.membrane.pressure_interval; });
   add("membrane.pressure_surface", "", {}, "where Eq. 27 acts: the contact surface (nodes moved by the ball radius or t/2 to the specimen side: effective sigma_3 = applied) or the nodes (ball centres: (1 + r/R) too high)",
@@ -475,6 +477,7 @@ TriaxialCase boundary_case(const TriaxialCase& c, const std::string& boundary) {
   TriaxialCase b = c;
   b.test.boundary = boundary;
   b.membrane.bending = c.membrane.bending && boundary == "fem";  // plate bending is the FEM membrane's alone
+  if (boundary != "ball") b.membrane.self_contact = MembraneParameters{}.self_contact;  // the ball membrane's alone
   return b;
 }
 
@@ -712,6 +715,17 @@ std::string to_toml(const TriaxialCase& c) {
         << p.doc << "\n";
   }
   return out.str();
+}
+
+std::string with_keys_of_older_builds(const std::string& stored_toml) {
+  const toml::table root = parse_toml(stored_toml, "stored case");
+  const toml::table* membrane = root["membrane"].as_table();
+  if (!membrane || membrane->contains("self_contact") || root["test"]["boundary"].value_or(std::string()) != "ball") return stored_toml;
+  const std::string header = "[membrane]\n";
+  const auto at = stored_toml.find(header);
+  if (at == std::string::npos) return stored_toml;
+  return stored_toml.substr(0, at + header.size()) + "self_contact = \"bond\"                   # written by a build before this key: its ball membrane had the bonds' self-contact\n" +
+         stored_toml.substr(at + header.size());
 }
 
 TriaxialCase quick_variant(const TriaxialCase& c) {

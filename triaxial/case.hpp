@@ -92,6 +92,7 @@ struct MembraneParameters {
   double contact_shear_stiffness = 1e6;   // N/m
   double contact_friction = 0.0;          // - (Table 2, membrane)
   double contact_damping_ratio = 0.5;     // -
+  std::string self_contact = "particle";  // non-bonded ball pairs: as the membrane-particle contacts, or as soft as the "bond"s
   std::int64_t pressure_interval = 10;    // steps between Eq. 27 updates (follower load)
   std::string area_term = "auto";         // auto | on | off (ball membrane, dem/area_term.hpp)
   std::string pressure_surface = "contact";  // Eq. 27 on the contact surface or on the "nodes"
@@ -210,6 +211,11 @@ TriaxialCase boundary_case(const TriaxialCase& c, const std::string& boundary);
 
 // The case as TOML, every key with its value, unit and doc line: reading it back gives the same case.
 std::string to_toml(const TriaxialCase& c);
+
+// A resolved case (to_toml) that an older build stored with its run: a key added since that changes
+// the physics gets the value that build ran with, not the new default, so that an older run is
+// never reused as a run of the new model. Today: membrane.self_contact = "bond" for a ball run.
+std::string with_keys_of_older_builds(const std::string& stored_toml);
 
 // The keys that make two cases the same run: run.threads left out (it changes no result) and
 // run.timestep_fraction resolved (0 and the dashpots' default fraction step alike).

@@ -14,6 +14,29 @@ void update_wall_geometry(dem::DemSystem& d, const TriaxialCell& c) {
   d.cylinder_wall(c.cylinder).height = top_z(d, c) - bottom_z(d, c);
 }
 
+void set_membrane_self_contact(dem::DemSystem& d, const TriaxialCase& c, int membrane_material) {
+  const MembraneParameters& mp = c.membrane;
+  const int id = membrane_material;
+  dem::LinearContactParams self;  // frictionless: a fold slides on itself
+  if (mp.poisson >= 0.5) {
+    d.set_no_contact(id, id);  // nu = 0.5: no ball membrane (never used)
+    return;
+  }
+  if (mp.self_contact == "particle") {
+    // As stiff as a sphere on the membrane: the bonds' stiffness lets the sphere behind a fold push
+    // one layer through the other at sigma_3 = 100 kPa (docs/membrane_self_contact.md).
+    self.normal_stiffness = mp.contact_normal_stiffness;
+    self.normal_damping_ratio = mp.contact_damping_ratio;
+  } else if (mp.poisson > 1.0 / 3.0) {
+    self.normal_stiffness = dem::area_model_normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);  // docs/area_term.md
+  } else {
+    // The paper's linear contact-bond model: an unbonded pair of membrane balls has the bonds' stiffnesses (Eq. 25).
+    self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+    self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
+  }
+  d.set_contact(id, id, self);
+}
+
 int add_membrane_material(dem::DemSystem& d, const TriaxialCase& c, const TriaxialCell& cell) {
   const MembraneParameters& mp = c.membrane;
   dem::Material membrane;
@@ -23,20 +46,7 @@ int add_membrane_material(dem::DemSystem& d, const TriaxialCase& c, const Triaxi
   d.set_contact(id, cell.mat_specimen,
                 triaxial_detail::linear_law(mp.contact_normal_stiffness, mp.contact_shear_stiffness, mp.contact_friction,
                                             mp.contact_damping_ratio));
-  if (mp.poisson > 1.0 / 3.0 && mp.poisson < 0.5) {
-    dem::LinearContactParams self;  // as soft as the area-term model's bonds (docs/area_term.md)
-    self.normal_stiffness = dem::area_model_normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
-    d.set_contact(id, id, self);
-  } else if (mp.poisson <= 1.0 / 3.0) {
-    // Non-bonded membrane balls touch where the membrane drapes into the surface voids (T1: ~20 pairs):
-    // kept: found on the membrane's own grid, listed with its pairs (dem/system_lattice.cpp); as soft as the bonds.
-    dem::LinearContactParams self;
-    self.normal_stiffness = dem::normal_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
-    self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
-    d.set_contact(id, id, self);
-  } else {
-    d.set_no_contact(id, id);  // nu = 0.5: no ball membrane (never used)
-  }
+  set_membrane_self_contact(d, c, id);
   d.set_no_contact(id, cell.mat_platen);  // §5.1: membrane-platen contacts off
   d.set_no_contact(id, cell.mat_cylinder);
   return id;

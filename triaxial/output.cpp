@@ -7,6 +7,7 @@
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "core/error.hpp"
+#include "triaxial/case.hpp"
 #include "triaxial/strains.hpp"
 
 namespace flexmem::triaxial {
@@ -261,7 +262,7 @@ TriaxialRecord read_record(const io::H5File& f, const std::string& group) {
   TriaxialRecord rec;
   rec.name = f.read_attribute_string(root, "name");
   rec.membrane_ball_radius = f.read_attribute_double(root, "membrane_ball_radius");
-  rec.case_toml = f.read_string(g + "/case");
+  rec.case_toml = with_keys_of_older_builds(f.read_string(g + "/case"));
   const std::string notes = f.read_string(g + "/notes");
   if (!notes.empty()) rec.notes = split(notes, '\n');
   const std::string columns = f.read_attribute_string(g + "/history/table", "columns");

@@ -27,7 +27,7 @@ TriaxialSummary continue_consolidated(const std::filesystem::path& consolidated_
     x->run.threads = 0;
   }
   if (to_toml(a) != to_toml(b))
-    throw Error("the case differs from the one consolidated in " + consolidated_dir.string() + " in more than run.name, run.threads, test.boundary and its model's keys (membrane.bending)");
+    throw Error("the case differs from the one consolidated in " + consolidated_dir.string() + " in more than run.name, run.threads, test.boundary and its model's keys (membrane.bending, membrane.self_contact)");
   TriaxialRun run(std::move(cp), c, options);
   return run.execute();
 }

@@ -373,6 +373,19 @@ TEST_CASE("triaxial run: a boundary continued from a consolidated checkpoint equ
   CHECK(stored_case(bent_dir).membrane.bending);
   CHECK(stored_case(bent_dir).test.boundary == "fem");
 
+  // So is the ball membrane's self-contact, set when the membrane is installed: the specimen
+  // consolidated with the default ("particle") takes the bonds' Eq. 25 stiffness, 375 / (sqrt(3) 0.8) N/m.
+  TriaxialCase soft = c;
+  soft.membrane.self_contact = "bond";
+  REQUIRE(soft.membrane.young_modulus * soft.membrane.thickness == Approx(375.0));
+  REQUIRE(soft.membrane.poisson == 0.2);
+  const auto soft_dir = fresh_dir("triaxial-branch-ball-bond");
+  CHECK_FALSE(continue_consolidated(consolidated, boundary_case(soft, "ball"), quiet(soft_dir, 50)).finished);
+  const TriaxialCheckpoint soft_cp = read_triaxial_checkpoint(soft_dir / checkpoint_file_name);
+  const int m = soft_cp.driver.cell.mat_membrane;
+  CHECK(soft_cp.dem.contact_table.at(m * soft_cp.dem.contact_table_size + m).normal_stiffness == Approx(270.63).epsilon(1e-4));
+  CHECK(stored_case(soft_dir).membrane.self_contact == "bond");
+
   TriaxialCase changed = c;
   changed.specimen.friction = 0.5;  // not the specimen that was consolidated
   CHECK_THROWS_WITH(continue_consolidated(consolidated, changed, quiet(fresh_dir("triaxial-branch-bad"))),

@@ -20,6 +20,7 @@ Installation BallMembrane::install() {
   dem::DemSystem& d = ctx_.dem;
   const bool touching = handover();
   if (!touching) remove_cylinder_wall();
+  set_membrane_self_contact(d, c, ctx_.cell.mat_membrane);
 
   // Hex membrane, its platen rings on the platens, extending beyond them: handover, the balls rest on
   // the outermost particle (a ball at R clears a particle at rho with radius a when R >= rho + a + r;
