@@ -14,13 +14,13 @@ void update_wall_geometry(dem::DemSystem& d, const TriaxialCell& c) {
   d.cylinder_wall(c.cylinder).height = top_z(d, c) - bottom_z(d, c);
 }
 
-void set_membrane_self_contact(dem::DemSystem& d, const TriaxialCase& c, int membrane_material) {
+dem::LinearContactParams set_membrane_self_contact(dem::DemSystem& d, const TriaxialCase& c, int membrane_material) {
   const MembraneParameters& mp = c.membrane;
   const int id = membrane_material;
   dem::LinearContactParams self;  // frictionless: a fold slides on itself
   if (mp.poisson >= 0.5) {
     d.set_no_contact(id, id);  // nu = 0.5: no ball membrane (never used)
-    return;
+    return self;
   }
   if (mp.self_contact == "particle") {
     // As stiff as a sphere on the membrane: the bonds' stiffness lets the sphere behind a fold push
@@ -35,6 +35,7 @@ void set_membrane_self_contact(dem::DemSystem& d, const TriaxialCase& c, int mem
     self.shear_stiffness = dem::shear_stiffness(mp.young_modulus, mp.poisson, mp.thickness);
   }
   d.set_contact(id, id, self);
+  return self;
 }
 
 int add_membrane_material(dem::DemSystem& d, const TriaxialCase& c, const TriaxialCell& cell) {

@@ -26,7 +26,7 @@ void update_wall_geometry(dem::DemSystem& d, const TriaxialCell& c);
 // consolidated specimen serves all (flexmem compare); the membrane balls join later. Returns its id.
 int add_membrane_material(dem::DemSystem& d, const TriaxialCase& c, const TriaxialCell& cell);
 // The contact of two non-bonded membrane balls (membrane.self_contact). Set again when the ball
-// membrane is installed: a consolidated specimen serves cases that differ in this key.
-void set_membrane_self_contact(dem::DemSystem& d, const TriaxialCase& c, int membrane_material);
+// membrane is installed: a consolidated specimen serves cases that differ in this key. Returns the law.
+dem::LinearContactParams set_membrane_self_contact(dem::DemSystem& d, const TriaxialCase& c, int membrane_material);
 
 }  // namespace flexmem::triaxial

@@ -20,7 +20,7 @@ Installation BallMembrane::install() {
   dem::DemSystem& d = ctx_.dem;
   const bool touching = handover();
   if (!touching) remove_cylinder_wall();
-  set_membrane_self_contact(d, c, ctx_.cell.mat_membrane);
+  const dem::LinearContactParams self_contact = set_membrane_self_contact(d, c, ctx_.cell.mat_membrane);
 
   // Hex membrane, its platen rings on the platens, extending beyond them: handover, the balls rest on
   // the outermost particle (a ball at R clears a particle at rho with radius a when R >= rho + a + r;
@@ -138,7 +138,8 @@ Installation BallMembrane::install() {
                                fmt("%.5g", area_terms_.front().area_stiffness) + " N/m on " + std::to_string(area_terms_.size()) + " triangles"
                          : "Kn = " + fmt("%.5g", bond.normal_stiffness) + " N/m, Ks = " + fmt("%.5g", bond.shear_stiffness) + " N/m (Eq. 25)") +
                    ", mass scale " + fmt("%.4g", scale) +
-                   (mp.auto_density ? " (automatic)" : "") + ", " + std::to_string(band_.size()) + " clamped band balls";
+                   (mp.auto_density ? " (automatic)" : "") + ", " + std::to_string(band_.size()) + " clamped band balls, self-contact kn " +
+                   fmt("%.5g", self_contact.normal_stiffness) + " N/m (membrane.self_contact = \"" + mp.self_contact + "\")";
   in.triangles = triangles_;
   in.ball_radius = ball_radius_;
   return in;
@@ -167,6 +168,29 @@ double BallMembrane::raise_membrane_mass(double dt_specimen) {
               "membrane's mass: critical estimate " + fmt("%.4g", now) + " s vs " + fmt("%.4g", dt_specimen) + " s for the specimen alone");
   }
   return total;
+}
+
+// A bond at 4x its rest length (300 % strain, far past the linear membrane the bonds stand for) is a
+// ball torn out: seen when a sphere pushed a ball through the layer above it and Eq. 27 on the
+// inverted cells then pushed it outward; stopped here rather than at a nonsense volume rows later.
+void BallMembrane::check(std::int64_t step) {
+  constexpr double torn_stretch = 4.0;
+  const dem::Particles& p = ctx_.dem.particles();
+  const dem::Bond* worst = nullptr;
+  double stretch = 0.0;
+  for (const dem::Bond& b : ctx_.dem.bonds()) {
+    if (b.broken || b.i < first_ || !(b.rest_length > 0.0)) continue;
+    const double s = (p.position[b.i] - p.position[b.j]).norm() / b.rest_length;
+    if (!(s <= stretch)) stretch = s, worst = &b;  // NaN counts as torn
+  }
+  if (worst == nullptr || stretch <= torn_stretch) return;
+  const Vec3& x = p.position[worst->i];
+  throw Error("ball membrane torn at step " + std::to_string(step) + ": the bond of membrane balls " + std::to_string(worst->i - first_) +
+              " and " + std::to_string(worst->j - first_) + " (at z = " + fmt("%.4g", x.z()) + " m, " + fmt("%.4g", std::hypot(x.x(), x.y())) +
+              " m from the axis) is " + fmt("%.3g", stretch) + " x its rest length (limit " + fmt("%.3g", torn_stretch) +
+              "); with membrane.self_contact = \"" + ctx_.c.membrane.self_contact + "\"" +
+              (ctx_.c.membrane.self_contact == "bond" ? " a sphere can push a ball through the layer above it: \"particle\" stops that" : "") +
+              " (docs/membrane_self_contact.md)");
 }
 
 void BallMembrane::scale_membrane_mass(double factor) {

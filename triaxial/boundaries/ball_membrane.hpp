@@ -23,6 +23,7 @@ class BallMembrane final : public MembraneBoundary {
   std::vector<Eigen::Vector3d> membrane_contact_forces() const override;
   // The ball centres start at R; a particle between balls reaches at most one ball diameter beyond.
   double containment_radius() const override { return membrane_radius_ + 2.0 * ball_radius_; }
+  void check(std::int64_t step) override;  // a ball torn out of the lattice stops the run, named
 
  private:
   int node_count() const override { return count_; }
