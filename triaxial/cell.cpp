@@ -17,7 +17,9 @@ void update_wall_geometry(dem::DemSystem& d, const TriaxialCell& c) {
 dem::LinearContactParams set_membrane_self_contact(dem::DemSystem& d, const TriaxialCase& c, int membrane_material) {
   const MembraneParameters& mp = c.membrane;
   const int id = membrane_material;
-  dem::LinearContactParams self;  // frictionless: a fold slides on itself
+  // Non-bonded balls touch where the membrane drapes into the surface voids or wrinkles (T1: ~20
+  // pairs), found on the membrane's own grid (dem/system_lattice.cpp). Frictionless: a fold slides on itself.
+  dem::LinearContactParams self;
   if (mp.poisson >= 0.5) {
     d.set_no_contact(id, id);  // nu = 0.5: no ball membrane (never used)
     return self;
