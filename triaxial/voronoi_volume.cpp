@@ -387,9 +387,11 @@ bool in_core(const CoreRegion& core, const Point& c) {
 // a closure from make_cell_volume, summed in input order. Each of `threads` threads has its own
 // container (voro++'s radical search keeps its scratch there) and closure and computes every
 // threads-th cell: a cell does not depend on who computes it, so neither does the result.
+// With `core_only` only the cells of the core's particles are computed (the others count 0 in
+// `total`): a cell depends on its neighbours, not on which other cells are computed.
 VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<double>& radii, double unit,
                          const Box& box, const MakeCellVolume& make_cell_volume, const CoreRegion& core,
-                         bool with_cell_volumes, int threads) {
+                         bool with_cell_volumes, int threads, bool core_only = false) {
   const int n = static_cast<int>(centres.size());
   const Point size = box.sizes();
   // About 5.6 particles per block, as voro++'s own pre_container chooses: O(N) neighbour search.
@@ -421,6 +423,7 @@ VoronoiVolume tessellate(const std::vector<Point>& centres, const std::vector<do
         // whole-box cell first): plane cuts commute, and the finished cell bounds the facets to look at.
         int k = 0;
         if (loop.start()) do {
+            if (core_only && !in_core(core, centres[loop.pid()])) continue;
             if (k++ % team != me) continue;
             double x, y, z;
             loop.pos(x, y, z);
@@ -488,7 +491,13 @@ VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vecto
       return wall.cut_cell(c, p.x(), p.y(), p.z()) ? c.volume() : 0.0;
     });
   };
-  return tessellate(centres, radii, unit, box, cut, core, with_cell_volumes, threads);
+  if (with_cell_volumes) return tessellate(centres, radii, unit, box, cut, core, true, threads);
+  // The cells tile the prism, so its volume is their total; the cells at the wall, cut by up to
+  // a hundred sides each, were most of the work and are needed for nothing else.
+  VoronoiVolume out = tessellate(centres, radii, unit, box, cut, core, false, threads, /*core_only=*/true);
+  const double section = wall.sides * wall.radius * wall.radius * std::tan(M_PI / wall.sides);
+  out.total = section * (top_z - bottom_z);
+  return out;
 }
 
 VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vector<double>& radii, double bottom_z,
@@ -510,7 +519,12 @@ VoronoiVolume voronoi_volume(const std::vector<Point>& centres, const std::vecto
   const MakeCellVolume close = [&] {  // one copy of the surface per thread: it keeps clipping scratch
     return CellVolume([mine = surface](voro::voronoicell& c, const Point& p) mutable { return mine.volume_inside(c, p); });
   };
-  return tessellate(centres, radii, unit, box, close, core, with_cell_volumes, threads);
+  if (with_cell_volumes) return tessellate(centres, radii, unit, box, close, core, true, threads);
+  // The cells tile the region inside the contact surface, so its Eq. 28 volume is their total;
+  // clipping the cells at the surface was most of the work and is needed for nothing else.
+  VoronoiVolume out = tessellate(centres, radii, unit, box, close, core, false, threads, /*core_only=*/true);
+  out.total = specimen_volume(membrane.triangles, membrane.nodes, bottom_z, top_z, membrane.offset).divergence;
+  return out;
 }
 
 }  // namespace flexmem::triaxial

@@ -65,6 +65,9 @@ struct VoronoiVolume {
 // mismatched sizes, a non-positive radius, a centre outside the container, a core region
 // outside the specimen (beyond the platens or the lateral closure) or one holding no centre.
 // `threads` share the cells; the result does not depend on their number, bit for bit.
+// Without cell volumes only the core's cells are computed, and `total` is the container's volume
+// that the cells sum to (to rounding): the rigid wall's prism, sides R^2 tan(pi / sides) H, or the
+// Eq. 28 divergence volume of the contact surface between the platens (specimen_volume).
 VoronoiVolume voronoi_volume(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
                              double bottom_z, double top_z, const RigidCylinder& wall, const CoreRegion& core,
                              bool with_cell_volumes = false, int threads = 1);

@@ -147,8 +147,20 @@ TEST_CASE("voronoi volume: random spheres in the rigid wall tile its polygon", "
     CHECK(v.core_porosity < 1.0);
   }
   // The default wall (4096 sides) is the cylinder to pi^2 / (3 sides^2) = 2.0e-7 at leading order.
-  const auto v = voronoi_volume(s.centres, s.radii, 0.0, H, RigidCylinder{R}, core);
-  CHECK(v.total / (M_PI * R * R * H) - 1.0 == Approx(M_PI * M_PI / (3.0 * 4096.0 * 4096.0)).epsilon(1e-6));
+  const auto all = voronoi_volume(s.centres, s.radii, 0.0, H, RigidCylinder{R}, core, true);
+  CHECK(all.total / (M_PI * R * R * H) - 1.0 == Approx(M_PI * M_PI / (3.0 * 4096.0 * 4096.0)).epsilon(1e-6));
+  // Without cell volumes only the core's cells are computed: the same core to the bit, and the
+  // prism's volume for the total, which the whole tessellation above summed cell by cell.
+  const auto fast = voronoi_volume(s.centres, s.radii, 0.0, H, RigidCylinder{R}, core);
+  CHECK(fast.cell_volumes.empty());
+  CHECK(fast.core_particles == all.core_particles);
+  CHECK(fast.core_cells == all.core_cells);
+  CHECK(fast.core_porosity == all.core_porosity);
+  CHECK(fast.total == Approx(all.total).epsilon(1e-12));
+  // No core (a specimen narrower than 4 d_max): no cell is needed, the porosity is NaN.
+  const auto none = voronoi_volume(s.centres, s.radii, 0.0, H, RigidCylinder{R}, CoreRegion{});
+  CHECK(none.total == Approx(all.total).epsilon(1e-12));
+  CHECK(std::isnan(none.core_porosity));
 }
 
 TEST_CASE("voronoi volume: closed by the offset hexagonal-lattice membrane", "[voronoi_volume]") {
@@ -169,13 +181,21 @@ TEST_CASE("voronoi volume: closed by the offset hexagonal-lattice membrane", "[v
   const double a = 0.0025;
   const Spheres s = jittered_lattice(a, r - 0.3 * a, static_cast<int>(hex.height / a), 0.0007, 0.0009, 3);
   const CoreRegion core = default_core_region(r, 0.0, hex.height, 0.0018);
-  const auto v = voronoi_volume(s.centres, s.radii, 0.0, hex.height,
-                                ContactSurface{hex.mesh.triangles, hex.mesh.nodes, offset}, core);
+  const ContactSurface membrane{hex.mesh.triangles, hex.mesh.nodes, offset};
+  const auto v = voronoi_volume(s.centres, s.radii, 0.0, hex.height, membrane, core, true);
   // The tube is not convex (its ring edges are valleys): cutting cells by facet planes would lose ~1 %.
   CHECK(v.total == Approx(divergence).epsilon(1e-10));
   // Same core cells as with a rigid wall where the membrane is.
-  const auto rigid = voronoi_volume(s.centres, s.radii, 0.0, hex.height, RigidCylinder{r}, core);
+  const auto rigid = voronoi_volume(s.centres, s.radii, 0.0, hex.height, RigidCylinder{r}, core, true);
   CHECK(v.core_porosity == Approx(rigid.core_porosity).epsilon(1e-12));
+  // Without cell volumes only the core's cells are computed (the same ones, to the bit), and the
+  // total is the surface's divergence volume, which the whole tessellation above summed cell by cell.
+  const auto fast = voronoi_volume(s.centres, s.radii, 0.0, hex.height, membrane, core);
+  CHECK(fast.cell_volumes.empty());
+  CHECK(fast.core_particles == v.core_particles);
+  CHECK(fast.core_cells == v.core_cells);
+  CHECK(fast.core_porosity == v.core_porosity);
+  CHECK(fast.total == Approx(v.total).epsilon(1e-10));
 }
 
 TEST_CASE("voronoi volume: the same cells bit for bit on any thread count", "[voronoi_volume]") {
@@ -215,8 +235,12 @@ TEST_CASE("voronoi volume: membrane draped into a void", "[voronoi_volume]") {
   const double a = 0.0025;
   const Spheres s = jittered_lattice(a, R - 1.5 * a, static_cast<int>(H / a), 0.0007, 0.0009, 5);
   const CoreRegion core = default_core_region(R, 0.0, H, 0.0018);
-  const auto v = voronoi_volume(s.centres, s.radii, 0.0, H, ContactSurface{hex.mesh.triangles, dented, 0.0}, core);
+  const ContactSurface membrane{hex.mesh.triangles, dented, 0.0};
+  const auto v = voronoi_volume(s.centres, s.radii, 0.0, H, membrane, core, true);
   CHECK(v.total == Approx(inside).epsilon(1e-10));
+  const auto fast = voronoi_volume(s.centres, s.radii, 0.0, H, membrane, core);
+  CHECK(fast.core_porosity == v.core_porosity);
+  CHECK(fast.total == Approx(v.total).epsilon(1e-10));
 }
 
 TEST_CASE("voronoi volume: bad input names the value", "[voronoi_volume]") {
