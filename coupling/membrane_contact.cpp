@@ -161,48 +161,68 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
                                contacts, w.contact_scratch);
       std::vector<History>& next = w.next_history;  // reused: no allocation per particle and step
       next.clear();
-      for (const SphereTriangleContact& c : contacts) {
-        const auto& tri = triangles_[c.triangle];
-        Eigen::Vector3d surface_velocity = Eigen::Vector3d::Zero();
-        double surface_mass = 0.0;
-        for (int k = 0; k < 3; ++k) {
-          surface_velocity += c.barycentric[k] * node_velocity[tri[k]];
-          surface_mass += c.barycentric[k] * node_mass[tri[k]];
-        }
-        // Inherit the nearest old spring within one radius, turned into the new tangent plane.
-        Eigen::Vector3d shear = Eigen::Vector3d::Zero();
-        double nearest = p.radius[i] * p.radius[i];
-        const History* inherited = nullptr;
-        for (const History& h : history_[i]) {
-          const double d2 = (h.point - c.point).squaredNorm();
-          if (d2 < nearest) {
-            nearest = d2;
-            inherited = &h;
+      // The particle's contacts in batches: inputs gathered per contact, the law on all lanes at
+      // once, then each contact's force added in contact order, as one call per contact would.
+      MembraneContactBatch& B = w.batch;
+      for (std::size_t start = 0; start < contacts.size(); start += MembraneContactBatch::capacity) {
+        const std::size_t end = std::min(contacts.size(), start + MembraneContactBatch::capacity);
+        B.size = static_cast<int>(end - start);
+        for (std::size_t q = start; q < end; ++q) {
+          const SphereTriangleContact& c = contacts[q];
+          const int k = static_cast<int>(q - start);
+          const auto& tri = triangles_[c.triangle];
+          Eigen::Vector3d surface_velocity = Eigen::Vector3d::Zero();
+          double surface_mass = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            surface_velocity += c.barycentric[a] * node_velocity[tri[a]];
+            surface_mass += c.barycentric[a] * node_mass[tri[a]];
           }
+          // Inherit the nearest old spring within one radius, turned into the new tangent plane.
+          Eigen::Vector3d shear = Eigen::Vector3d::Zero();
+          double nearest = p.radius[i] * p.radius[i];
+          const History* inherited = nullptr;
+          for (const History& h : history_[i]) {
+            const double d2 = (h.point - c.point).squaredNorm();
+            if (d2 < nearest) {
+              nearest = d2;
+              inherited = &h;
+            }
+          }
+          if (inherited) {
+            const Eigen::Vector3d tangential = inherited->shear - inherited->shear.dot(c.normal) * c.normal;
+            const double norm = tangential.norm();
+            if (norm > 0.0) shear = tangential * (inherited->shear.norm() / norm);
+          }
+          const Eigen::Vector3d dv = p.velocity[i] - surface_velocity;
+          const Eigen::Vector3d spin = p.radius[i] * p.angular_velocity[i];
+          B.particle_mass[k] = p.mass[i];
+          B.surface_mass[k] = surface_mass;
+          B.nx[k] = c.normal[0], B.ny[k] = c.normal[1], B.nz[k] = c.normal[2];
+          B.overlap[k] = c.overlap;
+          B.dvx[k] = dv[0], B.dvy[k] = dv[1], B.dvz[k] = dv[2];
+          B.spx[k] = spin[0], B.spy[k] = spin[1], B.spz[k] = spin[2];
+          B.sx[k] = shear[0], B.sy[k] = shear[1], B.sz[k] = shear[2];
         }
-        if (inherited) {
-          const Eigen::Vector3d tangential = inherited->shear - inherited->shear.dot(c.normal) * c.normal;
-          const double norm = tangential.norm();
-          if (norm > 0.0) shear = tangential * (inherited->shear.norm() / norm);
+        membrane_contact_batch(B, params_.law, dt);
+        for (std::size_t q = start; q < end; ++q) {
+          const SphereTriangleContact& c = contacts[q];
+          const int k = static_cast<int>(q - start);
+          double* fi = p.force[i].data();
+          double* ti = p.torque[i].data();
+          const double ri = p.radius[i];
+          const double f[3] = {B.fx[k], B.fy[k], B.fz[k]}, arm[3] = {B.ax[k], B.ay[k], B.az[k]};
+          for (int a = 0; a < 3; ++a) {
+            fi[a] += f[a];
+            ti[a] -= ri * arm[a];
+          }
+          dem::ParticleDashpot dashpot;
+          if (record_dashpots_) {  // a sliding or frictionless contact keeps its tangential force
+            dashpot = {i, {c.normal[0], c.normal[1], c.normal[2]}, B.cn[k], B.slid[k] != 0.0 ? 0.0 : B.ct[k]};
+          }
+          w.reactions.push_back({c.triangle, {f[0], f[1], f[2]}, c.barycentric, B.fn[k], dashpot});
+          ++particle_contacts_[i];
+          next.push_back({c.point, Eigen::Vector3d(B.sx[k], B.sy[k], B.sz[k])});
         }
-        const double meff = surface_mass > 0.0 ? dem::effective_mass(p.mass[i], surface_mass) : p.mass[i];
-        const dem::LinearContactCoeffs coeffs{params_.law.normal_stiffness, params_.law.shear_stiffness,
-                                              params_.law.friction,
-                                              dem::normal_damping_coefficient(params_.law, meff),
-                                              dem::shear_damping_coefficient(params_.law, meff)};
-        const Eigen::Vector3d dv = p.velocity[i] - surface_velocity;
-        const Eigen::Vector3d spin = p.radius[i] * p.angular_velocity[i];
-        const dem::LinearContactForce f = dem::linear_contact(coeffs, c.normal, c.overlap, dv, spin, dt, true, shear);
-        const Eigen::Vector3d force(f.force[0], f.force[1], f.force[2]);
-        p.force[i] += force;
-        p.torque[i] -= p.radius[i] * Eigen::Vector3d(f.torque_arm[0], f.torque_arm[1], f.torque_arm[2]);
-        dem::ParticleDashpot dashpot;
-        if (record_dashpots_) {  // a sliding or frictionless contact keeps its tangential force
-          dashpot = {i, {c.normal[0], c.normal[1], c.normal[2]}, coeffs.cn, f.slid != 0.0 ? 0.0 : coeffs.ct};
-        }
-        w.reactions.push_back({c.triangle, node_reactions(c.barycentric, force), c.barycentric, f.normal_force, dashpot});
-        ++particle_contacts_[i];
-        next.push_back({c.point, shear});
       }
       history_[i].swap(next);
     }
@@ -219,7 +239,8 @@ int MembraneContacts::apply(dem::Particles& p, fem::ExplicitMembrane& membrane, 
       }
       const auto& tri = triangles_[r.triangle];
       for (int k = 0; k < 3; ++k) {
-        reactions[tri[k]] += r.node_force[k];
+        double* node = reactions[tri[k]].data();
+        for (int a = 0; a < 3; ++a) node[a] += -r.barycentric[k] * r.force[a];  // node_reactions: -w_k F
         node_weight_[tri[k]] += r.barycentric[k] * r.barycentric[k];  // the spring seen by the node: w^2 k
       }
       ++stats_.contacts;

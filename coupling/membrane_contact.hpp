@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "coupling/membrane_contact_batch.hpp"
 #include "coupling/sphere_triangle_contact.hpp"
 #include "coupling/triangle_bins.hpp"
 #include "dem/contact_linear.hpp"
@@ -81,9 +82,9 @@ class MembraneContacts {
     Eigen::Vector3d point, shear;
   };
   std::vector<std::vector<History>> history_;
-  struct Reaction {  // one contact's reactions on its triangle's nodes
+  struct Reaction {  // one contact's reactions on its triangle's nodes: -w_k force on node k
     int triangle;
-    std::array<Eigen::Vector3d, 3> node_force;
+    double force[3];  // N, on the sphere
     Eigen::Vector3d barycentric;
     double normal_force;
     dem::ParticleDashpot dashpot;  // filled while recording
@@ -94,6 +95,7 @@ class MembraneContacts {
     std::vector<Reaction> reactions;
     std::vector<SphereTriangleContact> contacts;
     SphereTriangleScratch contact_scratch;
+    MembraneContactBatch batch;
   };
   std::vector<Work> work_;
   Stats stats_;
@@ -114,7 +116,9 @@ class MembraneContacts {
     Eigen::Vector3d barycentric;
   };
   std::vector<DashpotNodes> dashpot_nodes_;  // and each one's triangle
-  std::vector<Eigen::Vector3d> node_diag_, node_dv_;  // scratch of correct_dashpots
+  std::vector<Eigen::Vector3d> node_diag_, node_dv_;  // scratch of correct_dashpots: zero between calls
+  std::vector<unsigned char> node_linked_;             // and which nodes this call's dashpots reach
+  std::vector<int> linked_nodes_;
 };
 
 }  // namespace flexmem::coupling
