@@ -151,6 +151,47 @@ double ExplicitMembrane::compute_forces() {
   const int n = static_cast<int>(x_.size());
   const double alpha = params_.local_damping;
   const int nt = working_threads();
+  // Local damping of node i's net force f (moment likewise): oppose the motion.
+  auto damp = [alpha](Eigen::Vector3d& f, const Eigen::Vector3d& v) {
+    if (alpha > 0.0)
+      for (int a = 0; a < 3; ++a)
+        if (v[a] != 0.0) f[a] -= std::copysign(alpha * std::abs(f[a]), v[a]);
+  };
+  if (nt == 1) {
+    // One thread: each element's forces go straight to its nodes, in element order, the order in
+    // which the threads' gather below sums them: the same sums without the scratch arrays.
+    for (int i = 0; i < n; ++i) f_[i].setZero();
+    if (params_.bending)
+      for (int i = 0; i < n; ++i) mom_[i].setZero();
+    double energy = 0.0;
+    for (int e = 0; e < ne; ++e) {
+      const auto& t = triangles_[e];
+      const SvkResponse r = membrane_response(params_.law, elements_[e], elasticity_, params_.material.thickness, {x_[t[0]], x_[t[1]], x_[t[2]]});
+      double element_energy = r.energy;
+      if (params_.bending) {
+        const BendingResponse b = corotated_dkt_response(bending_[e], {x_[t[0]], x_[t[1]], x_[t[2]]}, {q_[t[0]], q_[t[1]], q_[t[2]]});
+        for (int k = 0; k < 3; ++k) {
+          f_[t[k]] += r.force[k] + b.force[k];
+          mom_[t[k]] += b.moment[k];
+        }
+        element_energy += b.energy;
+      } else {
+        for (int k = 0; k < 3; ++k) f_[t[k]] += r.force[k];
+      }
+      energy += element_energy;  // element order
+    }
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d f = f_[i] + external_[i];
+      damp(f, v_[i]);
+      f_[i] = f;
+      if (params_.bending) {
+        Eigen::Vector3d m = mom_[i] + external_moment_[i];
+        damp(m, w_[i]);
+        mom_[i] = m;
+      }
+    }
+    return energy;
+  }
 #pragma omp parallel num_threads(nt) if (nt > 1)
   {
 #pragma omp for schedule(static)
@@ -171,17 +212,13 @@ double ExplicitMembrane::compute_forces() {
       Eigen::Vector3d f = Eigen::Vector3d::Zero();
       for (int q = node_row_[i]; q < node_row_[i + 1]; ++q) f += element_force_[node_entry_[q] / 3][node_entry_[q] % 3];
       f += external_[i];
-      if (alpha > 0.0)
-        for (int a = 0; a < 3; ++a)
-          if (v_[i][a] != 0.0) f[a] -= std::copysign(alpha * std::abs(f[a]), v_[i][a]);  // oppose the motion
+      damp(f, v_[i]);
       f_[i] = f;
       if (params_.bending) {
         Eigen::Vector3d m = Eigen::Vector3d::Zero();
         for (int q = node_row_[i]; q < node_row_[i + 1]; ++q) m += element_moment_[node_entry_[q] / 3][node_entry_[q] % 3];
         m += external_moment_[i];
-        if (alpha > 0.0)
-          for (int a = 0; a < 3; ++a)
-            if (w_[i][a] != 0.0) m[a] -= std::copysign(alpha * std::abs(m[a]), w_[i][a]);
+        damp(m, w_[i]);
         mom_[i] = m;
       }
     }

@@ -1,6 +1,6 @@
 // The coupled FEM membrane gives the same bits on one and on two threads: spheres pressed
 // into an SVK membrane (element forces and sphere-triangle contacts both threaded), with the
-// contact dashpots at the half step and implicit.
+// contact dashpots at the half step and implicit, without and with plate bending.
 #include <catch2/catch.hpp>
 
 #include <cstring>
@@ -30,11 +30,12 @@ struct Coupled {
     for (auto& x : m.nodes) x.head<2>() *= shrink;
     return m;
   }
-  static fem::ExplicitMembraneParams latex(int threads) {
+  static fem::ExplicitMembraneParams latex(int threads, bool bending) {
     fem::ExplicitMembraneParams p;
     p.material = {1.25e6, 0.2, 3e-4};
     p.local_damping = 0.05;
     p.threads = threads;
+    p.bending = bending;
     return p;
   }
   static coupling::MembraneContactParams law(int threads) {
@@ -48,10 +49,10 @@ struct Coupled {
     c.threads = threads;
     return c;
   }
-  explicit Coupled(int threads)
+  Coupled(int threads, bool bending)
       : spheres(dem::testing::make_membrane_specimen(threads, 0.0, false, 3, false)),
         mesh(inner_surface(spheres.hex)),
-        membrane(mesh, latex(threads)),
+        membrane(mesh, latex(threads, bending)),
         contacts(mesh, law(threads), 1.0e-3),
         system(spheres.sys, membrane, contacts) {
     for (const char* ring : {"bottom_ring", "top_ring"})
@@ -63,8 +64,9 @@ struct Coupled {
 
 TEST_CASE("coupled FEM membrane: 1 and 2 threads give the same bits", "[coupling][determinism]") {
   const bool implicit = GENERATE(false, true);  // dashpots at the half step, and in the implicit sweep
-  INFO("implicit dashpots: " << implicit);
-  Coupled one(1), two(2);
+  const bool bending = GENERATE(false, true);   // one thread scatters the element forces, two gather them
+  INFO("implicit dashpots: " << implicit << ", bending: " << bending);
+  Coupled one(1, bending), two(2, bending);
   one.spheres.sys.set_implicit_dashpots(implicit);
   two.spheres.sys.set_implicit_dashpots(implicit);
   REQUIRE(two.membrane.triangles().size() > 2048);  // above the serial threshold of the element loop
@@ -83,4 +85,5 @@ TEST_CASE("coupled FEM membrane: 1 and 2 threads give the same bits", "[coupling
   CHECK(same_bits(one.membrane.positions(), two.membrane.positions()));
   CHECK(same_bits(one.membrane.velocities(), two.membrane.velocities()));
   CHECK(one.system.membrane_strain_energy() == two.system.membrane_strain_energy());
+  if (bending) CHECK(same_bits(one.membrane.spins(), two.membrane.spins()));
 }
