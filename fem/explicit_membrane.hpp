@@ -118,8 +118,8 @@ class ExplicitMembrane {
   std::vector<Eigen::Vector3d> x_, v_, f_, external_, prescribed_;
   std::vector<double> m_;
   std::vector<std::array<bool, 3>> is_prescribed_;
-  // Element forces are computed in parallel, then each node gathers its elements in element
-  // order, as a serial scatter would: the same bits on any thread count.
+  // On threads, element forces are computed in parallel, then each node gathers its elements in
+  // element order; one thread scatters them in that order directly: the same bits on any count.
   std::vector<int> node_row_, node_entry_;  // per node: 3 e + corner, ascending e
   std::vector<std::array<Eigen::Vector3d, 3>> element_force_;
   std::vector<double> element_energy_;
